@@ -1,0 +1,39 @@
+//! The registry of stable diagnostic codes.
+//!
+//! Every diagnostic carries a [`Code`]. Codes never change meaning once released;
+//! `docs/diagnostics.md` has an entry and an example for each, and `tests/ui/` has at
+//! least one case per code (a test checks both against [`ALL`]).
+//!
+//! Ranges: `E01xx` lexing and parsing, `E02xx` names and types, `E03xx` geometry and
+//! evaluation, `E04xx` program settings and includes, `E05xx` limits,
+//! `E06xx` skill libraries and demonstrations, `E07xx` compile checks, `Wxxxx` warnings.
+
+use serde::Serialize;
+
+/// A stable diagnostic code with a one-line title.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+pub struct Code {
+    /// The code as printed, e.g. `E0101`.
+    pub id: &'static str,
+    /// What kind of problem it is, for the catalogue.
+    #[serde(skip)]
+    pub title: &'static str,
+}
+
+macro_rules! codes {
+    ($($name:ident = $id:literal, $title:literal;)*) => {
+        $(
+            #[doc = $title]
+            pub const $name: Code = Code { id: $id, title: $title };
+        )*
+        /// Every code, in catalogue order.
+        pub const ALL: &[Code] = &[$($name),*];
+    };
+}
+
+codes! {
+    // Lexing and parsing.
+    INVALID_TOKEN = "E0101", "a character or number the lexer does not understand";
+    UNEXPECTED_TOKEN = "E0102", "the parser expected something else here";
+    UNCLOSED_DELIMITER = "E0103", "an opening bracket without its closing partner";
+}

@@ -1,0 +1,67 @@
+//! Terminal rendering of diagnostics with ariadne.
+//!
+//! Byte offsets throughout (our spans are byte ranges). Colour is optional so that
+//! snapshot tests can render plain text.
+
+use super::{Diagnostic, Severity};
+use crate::span::SourceMap;
+use ariadne::{Config, IndexType, Label, Report, ReportKind};
+
+/// Options for [`render`].
+#[derive(Debug, Clone, Copy)]
+pub struct RenderOptions {
+    /// Use ANSI colours.
+    pub color: bool,
+}
+
+/// Renders one diagnostic to a string.
+pub fn render(diag: &Diagnostic, sources: &SourceMap, opts: RenderOptions) -> String {
+    let file_name = |id: crate::span::FileId| sources.get(id).name.clone();
+    let kind = match diag.severity {
+        Severity::Error => ReportKind::Error,
+        Severity::Warning => ReportKind::Warning,
+    };
+    let primary = (file_name(diag.span.file), diag.span.range());
+    let mut report = Report::build(kind, primary.clone())
+        .with_config(
+            Config::default()
+                .with_color(opts.color)
+                .with_index_type(IndexType::Byte),
+        )
+        .with_code(diag.code.id)
+        .with_message(&diag.message);
+    let mut primary_label = Label::new(primary);
+    if !diag.primary_label.is_empty() {
+        primary_label = primary_label.with_message(&diag.primary_label);
+    }
+    report = report.with_label(primary_label.with_order(0));
+    for (i, label) in diag.labels.iter().enumerate() {
+        report = report.with_label(
+            Label::new((file_name(label.span.file), label.span.range()))
+                .with_message(&label.message)
+                .with_order(i as i32 + 1),
+        );
+    }
+    for note in &diag.notes {
+        report = report.with_note(note);
+    }
+    if let Some(help) = &diag.help {
+        report = report.with_help(help);
+    }
+    let cache = ariadne::sources(
+        sources
+            .iter()
+            .map(|(_, f)| (f.name.clone(), f.text.as_str())),
+    );
+    let mut out = Vec::new();
+    report
+        .finish()
+        .write(cache, &mut out)
+        .expect("writing to a Vec cannot fail");
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// Renders several diagnostics, one after the other.
+pub fn render_all(diags: &[Diagnostic], sources: &SourceMap, opts: RenderOptions) -> String {
+    diags.iter().map(|d| render(d, sources, opts)).collect()
+}

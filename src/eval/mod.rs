@@ -1,0 +1,1 @@
+//! Evaluation: from the AST to a [`crate::drawing::Drawing`].

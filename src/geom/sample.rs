@@ -1,0 +1,1 @@
+//! Sampling a cut into observations at equal arc length, and its local frame.

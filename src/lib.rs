@@ -1,0 +1,26 @@
+//! carvec: a compiler from hand-written carving programs (`.carve`) to robot tool paths
+//! shaped by human carving skill.
+//!
+//! The pipeline, stage by stage (see `docs/architecture.md`):
+//!
+//! - [`syntax`]: lexing (logos) and parsing (chumsky, with recovery) to an AST with spans;
+//! - [`eval`]: units, expressions, loops, patterns, transforms and includes, down to a
+//!   [`drawing::Drawing`] of cuts; [`geom`] samples each cut into observations;
+//! - [`promp`], [`demos`], [`mixture`], [`library`]: learning a skill library of
+//!   probabilistic movement primitives from demonstrations;
+//! - [`diag`]: the one diagnostic type every stage reports with;
+//! - [`cli`]: the `carvec` command.
+
+pub mod cli;
+pub mod demos;
+pub mod diag;
+pub mod drawing;
+pub mod eval;
+pub mod geom;
+pub mod library;
+pub mod mixture;
+pub mod promp;
+pub mod span;
+pub mod stdlib;
+pub mod syntax;
+pub mod units;

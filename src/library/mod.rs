@@ -1,0 +1,1 @@
+//! Skill libraries: the versioned file format, validation, learning and the built-in one.

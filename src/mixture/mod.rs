@@ -1,0 +1,2 @@
+//! Variational Bayesian Gaussian mixtures with a Dirichlet-process prior, matching
+//! scikit-learn's `BayesianGaussianMixture` (full covariance).

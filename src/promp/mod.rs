@@ -1,0 +1,1 @@
+//! Probabilistic movement primitives: basis functions, weights, trajectory distributions.

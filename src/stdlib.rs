@@ -1,0 +1,1 @@
+//! The carve standard library, embedded in the binary (`use ... from "std/rope"`).
