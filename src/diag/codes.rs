@@ -36,4 +36,26 @@ codes! {
     INVALID_TOKEN = "E0101", "a character or number the lexer does not understand";
     UNEXPECTED_TOKEN = "E0102", "the parser expected something else here";
     UNCLOSED_DELIMITER = "E0103", "an opening bracket without its closing partner";
+    // -- end of lexing and parsing (syntax) --
+
+    // Names, types and units (eval).
+    // -- end of names, types and units --
+
+    // Geometry and evaluation (eval, geom).
+    // -- end of geometry and evaluation --
+
+    // Program settings and includes (eval).
+    // -- end of settings and includes --
+
+    // Limits against runaway programs (eval).
+    // -- end of limits --
+
+    // Skill libraries and demonstrations (library, demos).
+    // -- end of libraries and demonstrations --
+
+    // Compile checks (compile).
+    // -- end of compile checks --
+
+    // Warnings.
+    // -- end of warnings --
 }
