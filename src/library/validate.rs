@@ -1,0 +1,300 @@
+//! Loading and validating skill library files.
+//!
+//! A library drives a robot into wood, so a damaged file must never load half-way:
+//! [`parse_library`] checks the format tag and version, every dimension, finite
+//! numbers, probabilities, phases, and that every covariance is symmetric and
+//! positive definite, and reports the first problem with its exact place
+//! ("component 2 `arc_cw`: covariance is not positive definite").
+
+use super::format::{Component, SkillLibrary, Stats, FORMAT_TAG, FORMAT_VERSION};
+use nalgebra::DMatrix;
+use std::fmt;
+use std::path::Path;
+
+/// Why a library could not be loaded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LibraryError {
+    /// The file (or `built-in`).
+    pub source: String,
+    /// Where in the library (`component 2 \`arc_cw\``, `basis`, `line 3, column 5`).
+    pub location: Option<String>,
+    /// What is wrong (lowercase, no full stop).
+    pub message: String,
+}
+
+impl fmt::Display for LibraryError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "skill library `{}`", self.source)?;
+        if let Some(loc) = &self.location {
+            write!(f, ", {loc}")?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for LibraryError {}
+
+/// Symmetry tolerance relative to the largest diagonal entry.
+pub const SYMMETRY_TOLERANCE: f64 = 1e-9;
+
+/// Reads and validates a library file.
+pub fn load_library(path: &Path) -> Result<SkillLibrary, LibraryError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| LibraryError {
+        source: name.clone(),
+        location: None,
+        message: format!("cannot read the file: {e}"),
+    })?;
+    parse_library(&name, &text)
+}
+
+/// Parses and validates library JSON; `source` names it in messages.
+pub fn parse_library(source: &str, text: &str) -> Result<SkillLibrary, LibraryError> {
+    let err = |location: Option<String>, message: String| LibraryError {
+        source: source.to_string(),
+        location,
+        message,
+    };
+    // Check the tag and version first so an old or foreign file gets the right message.
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+        err(
+            Some(format!("line {}, column {}", e.line(), e.column())),
+            format!("not valid JSON: {}", strip_position(&e.to_string())),
+        )
+    })?;
+    match value.get("format").and_then(|v| v.as_str()) {
+        Some(FORMAT_TAG) => {}
+        Some(other) => {
+            return Err(err(
+                None,
+                format!("not a skill library (format is `{other}`, expected `{FORMAT_TAG}`)"),
+            ))
+        }
+        None => {
+            return Err(err(
+                None,
+                format!("not a skill library (no `format: \"{FORMAT_TAG}\"` field)"),
+            ))
+        }
+    }
+    match value.get("version").and_then(|v| v.as_u64()) {
+        Some(v) if v == FORMAT_VERSION as u64 => {}
+        Some(v) => {
+            return Err(err(
+                Some("version".into()),
+                format!(
+                    "unsupported version {v}; this carvec reads version {FORMAT_VERSION}, \
+                     relearn the library with `carvec learn`"
+                ),
+            ))
+        }
+        None => return Err(err(None, "missing `version`".into())),
+    }
+    let lib: SkillLibrary =
+        serde_json::from_value(value).map_err(|e| err(None, format!("malformed library: {e}")))?;
+    validate(&lib).map_err(|(location, message)| err(location, message))?;
+    Ok(lib)
+}
+
+fn strip_position(msg: &str) -> String {
+    match msg.find(" at line ") {
+        Some(i) => msg[..i].to_string(),
+        None => msg.to_string(),
+    }
+}
+
+type Problem = (Option<String>, String);
+
+fn at(location: &str, message: impl Into<String>) -> Problem {
+    (Some(location.to_string()), message.into())
+}
+
+/// Checks every invariant of a parsed library.
+pub fn validate(lib: &SkillLibrary) -> Result<(), Problem> {
+    if lib.basis.count < 2 {
+        return Err(at("basis", "`count` must be at least 2"));
+    }
+    positive("basis", "width", lib.basis.width)?;
+    let dofs = lib.state_layout.len();
+    if dofs == 0 {
+        return Err(at("state_layout", "no state dimensions"));
+    }
+    for required in ["px", "py"] {
+        if !lib.state_layout.iter().any(|s| s == required) {
+            return Err(at(
+                "state_layout",
+                format!(
+                    "missing `{required}`: recognition observes the position in the board plane"
+                ),
+            ));
+        }
+    }
+    non_negative("ridge_lambda", "ridge_lambda", lib.ridge_lambda)?;
+    positive("noise", "recognition", lib.noise.recognition)?;
+    positive("noise", "conditioning", lib.noise.conditioning)?;
+    if lib.noise.state.len() != dofs {
+        return Err(at(
+            "noise",
+            format!(
+                "`state` has {} values but the state has {dofs} dimensions",
+                lib.noise.state.len()
+            ),
+        ));
+    }
+    for &s in &lib.noise.state {
+        non_negative("noise", "state", s)?;
+    }
+    positive("preparation", "window", lib.preparation.window)?;
+    positive(
+        "preparation",
+        "frame_window_length",
+        lib.preparation.frame_window_length,
+    )?;
+    if lib.preparation.steps < 2 {
+        return Err(at("preparation", "`steps` must be at least 2"));
+    }
+    non_negative("preparation", "still_speed", lib.preparation.still_speed)?;
+    if lib.components.is_empty() {
+        return Err(at("components", "the library has no skills"));
+    }
+    let n = lib.basis.count * dofs;
+    let mut names = std::collections::BTreeSet::new();
+    for (k, c) in lib.components.iter().enumerate() {
+        let loc = format!("component {k} `{}`", c.name);
+        if !names.insert(c.name.as_str()) {
+            return Err(at(&loc, "duplicate skill name"));
+        }
+        validate_component(c, n, &loc)?;
+    }
+    let total: f64 = lib.components.iter().map(|c| c.weight).sum();
+    if (total - 1.0).abs() > 1e-6 {
+        return Err(at(
+            "components",
+            format!("mixing weights sum to {total}, expected 1"),
+        ));
+    }
+    Ok(())
+}
+
+fn validate_component(c: &Component, n: usize, loc: &str) -> Result<(), Problem> {
+    if c.name.is_empty() || !c.name.chars().all(|ch| ch.is_alphanumeric() || ch == '_') {
+        return Err(at(
+            loc,
+            "skill names are letters, digits and `_` (they are written in carve programs)",
+        ));
+    }
+    if !(c.weight.is_finite() && (0.0..=1.0).contains(&c.weight)) {
+        return Err(at(loc, format!("weight {} is not in [0, 1]", c.weight)));
+    }
+    if c.mean.len() != n {
+        return Err(at(
+            loc,
+            format!(
+                "mean has {} values, expected {n} (basis count × state dimensions)",
+                c.mean.len()
+            ),
+        ));
+    }
+    if let Some(i) = c.mean.iter().position(|v| !v.is_finite()) {
+        return Err(at(loc, format!("mean value {i} is not a finite number")));
+    }
+    if c.covariance.len() != n {
+        return Err(at(
+            loc,
+            format!("covariance has {} rows, expected {n}", c.covariance.len()),
+        ));
+    }
+    for (i, row) in c.covariance.iter().enumerate() {
+        if row.len() != n {
+            return Err(at(
+                loc,
+                format!("covariance row {i} has {} values, expected {n}", row.len()),
+            ));
+        }
+        if let Some(j) = row.iter().position(|v| !v.is_finite()) {
+            return Err(at(
+                loc,
+                format!("covariance entry ({i}, {j}) is not a finite number"),
+            ));
+        }
+    }
+    let m = DMatrix::from_fn(n, n, |i, j| c.covariance[i][j]);
+    let scale = (0..n)
+        .map(|i| m[(i, i)].abs())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    for i in 0..n {
+        for j in 0..i {
+            let d = (m[(i, j)] - m[(j, i)]).abs();
+            if d > SYMMETRY_TOLERANCE * scale {
+                return Err(at(
+                    loc,
+                    format!("covariance is not symmetric: entries ({i}, {j}) and ({j}, {i}) differ by {d:e}"),
+                ));
+            }
+        }
+    }
+    if m.cholesky().is_none() {
+        return Err(at(loc, "covariance is not positive definite"));
+    }
+    if !((0.0..1.0).contains(&c.cut_start) && c.cut_start < c.cut_end && c.cut_end <= 1.0) {
+        return Err(at(
+            loc,
+            format!(
+                "cut phases must satisfy 0 <= cut_start < cut_end <= 1, found {} and {}",
+                c.cut_start, c.cut_end
+            ),
+        ));
+    }
+    stats(loc, "duration", &c.duration, true)?;
+    stats(loc, "cut_length", &c.cut_length, true)?;
+    stats(
+        loc,
+        "training_log_likelihood",
+        &c.training_log_likelihood,
+        false,
+    )?;
+    Ok(())
+}
+
+fn stats(loc: &str, field: &str, s: &Stats, positive_values: bool) -> Result<(), Problem> {
+    let all = [s.mean, s.std, s.min, s.max];
+    if all.iter().any(|v| !v.is_finite()) {
+        return Err(at(
+            loc,
+            format!("`{field}` has a value that is not a finite number"),
+        ));
+    }
+    if s.std < 0.0 || s.min > s.max || s.mean < s.min - 1e-12 || s.mean > s.max + 1e-12 {
+        return Err(at(
+            loc,
+            format!("`{field}` statistics are inconsistent (min <= mean <= max, std >= 0)"),
+        ));
+    }
+    if positive_values && s.min <= 0.0 {
+        return Err(at(loc, format!("`{field}` must be positive")));
+    }
+    Ok(())
+}
+
+fn positive(loc: &str, field: &str, v: f64) -> Result<(), Problem> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(at(
+            loc,
+            format!("`{field}` must be a positive number, found {v}"),
+        ))
+    }
+}
+
+fn non_negative(loc: &str, field: &str, v: f64) -> Result<(), Problem> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(at(
+            loc,
+            format!("`{field}` must be zero or positive, found {v}"),
+        ))
+    }
+}
