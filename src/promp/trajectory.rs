@@ -1,0 +1,140 @@
+//! Trajectories from weights: the state at any phase, its distribution under
+//! `N(mu, Sigma)`, and the conversion between state vectors and poses.
+//!
+//! For a weight vector `w`, `y(z) = Phi(z) w`; for `w ~ N(mu, Sigma)`, `y(z)` is Gaussian
+//! with mean `Phi(z) mu` and covariance `Phi(z) Sigma Phi(z)^T + Sigma_y`. Because `Phi(z)`
+//! is block-diagonal, entry `(d, e)` of that covariance is `phi^T Sigma_de phi` with
+//! `Sigma_de` the `L x L` block of DoFs `d` and `e`; nothing of size `D x LD` is formed.
+//!
+//! State layout ([`STATE_LAYOUT`]): `[px, py, pz, rx, ry, rz]`, the position of the tool
+//! centre point (m) and the study's half-angle quaternion logarithm of its orientation
+//! (see [`super::quat`]), both in the cut's local frame.
+
+use super::{quat, Basis};
+use nalgebra::{DMatrix, DVector, Isometry3, Translation3, Vector3};
+
+/// Names of the six state dimensions, in order.
+pub const STATE_LAYOUT: [&str; 6] = ["px", "py", "pz", "rx", "ry", "rz"];
+
+/// A basis and a number of DoFs: maps weights to states.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// The basis (`L` functions per DoF).
+    pub basis: Basis,
+    /// Number of DoFs `D`.
+    pub dofs: usize,
+}
+
+impl Trajectory {
+    /// A trajectory model with `dofs` DoFs on `basis`.
+    pub fn new(basis: Basis, dofs: usize) -> Self {
+        Trajectory { basis, dofs }
+    }
+
+    /// Length of a weight vector, `L * D`.
+    pub fn weight_len(&self) -> usize {
+        self.basis.len() * self.dofs
+    }
+
+    /// The state `Phi(z) w` (length `D`).
+    pub fn state(&self, w: &DVector<f64>, z: f64) -> DVector<f64> {
+        let phi = self.basis.eval(z);
+        self.state_with(w, &phi)
+    }
+
+    /// The state for a precomputed basis row `phi = phi(z)`.
+    pub fn state_with(&self, w: &DVector<f64>, phi: &DVector<f64>) -> DVector<f64> {
+        let l = self.basis.len();
+        assert_eq!(w.len(), l * self.dofs, "weight vector length");
+        DVector::from_fn(self.dofs, |d, _| phi.dot(&w.rows(d * l, l)))
+    }
+
+    /// The states at many phases as a `T x D` matrix: `Phi W` with `W` the `L x D`
+    /// reshaping of `w` (one matrix product).
+    pub fn states(&self, w: &DVector<f64>, phases: &[f64]) -> DMatrix<f64> {
+        let l = self.basis.len();
+        let wm = DMatrix::from_column_slice(l, self.dofs, w.as_slice());
+        self.basis.matrix(phases) * wm
+    }
+
+    /// Mean and covariance of the state at phase `z` under `N(mean, cov)` of the weights,
+    /// plus the state noise `sigma_y` (per-DoF variances, added on the diagonal).
+    pub fn distribution(
+        &self,
+        mean: &DVector<f64>,
+        cov: &DMatrix<f64>,
+        sigma_y: &[f64],
+        z: f64,
+    ) -> (DVector<f64>, DMatrix<f64>) {
+        let l = self.basis.len();
+        let phi = self.basis.eval(z);
+        let m = self.state_with(mean, &phi);
+        let mut c = DMatrix::zeros(self.dofs, self.dofs);
+        for d in 0..self.dofs {
+            for e in 0..=d {
+                let block = cov.view((d * l, e * l), (l, l));
+                let v = phi.dot(&(block * &phi));
+                c[(d, e)] = v;
+                c[(e, d)] = v;
+            }
+            c[(d, d)] += sigma_y.get(d).copied().unwrap_or(0.0);
+        }
+        (m, c)
+    }
+}
+
+/// The pose of a state `[p, log q]` (first six entries): translation `p`, rotation
+/// `exp(log q)`.
+pub fn state_to_pose(y: &[f64]) -> Isometry3<f64> {
+    let r = quat::exp(&Vector3::new(y[3], y[4], y[5]));
+    Isometry3::from_parts(Translation3::new(y[0], y[1], y[2]), r)
+}
+
+/// The state `[p, log q]` of a pose (study's log, flipped into `s >= 0`).
+pub fn pose_to_state(pose: &Isometry3<f64>) -> [f64; 6] {
+    let p = pose.translation.vector;
+    let r = quat::log(&pose.rotation);
+    [p.x, p.y, p.z, r.x, r.y, r.z]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::UnitQuaternion;
+
+    #[test]
+    fn distribution_matches_dense_block_diagonal() {
+        let basis = Basis::new(4, 0.05);
+        let traj = Trajectory::new(basis.clone(), 3);
+        let n = traj.weight_len();
+        let a = DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 * 0.1 - 0.4);
+        let cov = &a * a.transpose() + DMatrix::identity(n, n) * 0.1;
+        let mean = DVector::from_fn(n, |i, _| (i as f64 * 0.37).sin());
+        let z = 0.31;
+        let phi = basis.eval(z);
+        let mut big = DMatrix::zeros(3, n);
+        for d in 0..3 {
+            for l in 0..4 {
+                big[(d, d * 4 + l)] = phi[l];
+            }
+        }
+        let (m, c) = traj.distribution(&mean, &cov, &[0.01, 0.02, 0.03], z);
+        assert!((m - &big * &mean).amax() < 1e-12);
+        let dense = &big * &cov * big.transpose()
+            + DMatrix::from_diagonal(&DVector::from_vec(vec![0.01, 0.02, 0.03]));
+        assert!((c - dense).amax() < 1e-12);
+        let states = traj.states(&mean, &[z, 0.9]);
+        assert!((states.row(0).transpose() - traj.state(&mean, z)).amax() < 1e-12);
+    }
+
+    #[test]
+    fn pose_state_round_trip() {
+        let pose = Isometry3::from_parts(
+            Translation3::new(0.01, -0.02, 0.003),
+            UnitQuaternion::from_euler_angles(2.5, 0.3, -1.0),
+        );
+        let back = state_to_pose(&pose_to_state(&pose));
+        assert!((back.translation.vector - pose.translation.vector).norm() < 1e-15);
+        assert!(back.rotation.angle_to(&pose.rotation) < 1e-12);
+    }
+}

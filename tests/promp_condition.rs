@@ -1,0 +1,122 @@
+//! Conditioning: the batch and the study's recursive update agree, the exact joint
+//! marginal equals a brute-force dense Gaussian density, the per-step product equals its
+//! definition, and a precomputed gain reused for new observations gives the same answer.
+
+use carvec::promp::condition::observation_matrix;
+use carvec::promp::{
+    condition_batch, condition_recursive, log_likelihood_exact, log_likelihood_per_step, Basis,
+    Gaussian, Observed, Precomputed, Trajectory,
+};
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// A random SPD prior with weight scales like a library's (centimetres, radians).
+fn prior(traj: &Trajectory, seed: u64) -> Gaussian {
+    let p = traj.weight_len();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let a = DMatrix::from_fn(p, p, |_, _| rng.random_range(-1.0..1.0) * 3e-3);
+    let cov = &a * a.transpose() + DMatrix::identity(p, p) * 1e-6;
+    let mean = DVector::from_fn(p, |_, _| rng.random_range(-0.03..0.03));
+    Gaussian { mean, cov }
+}
+
+fn setup(m: usize, seed: u64) -> (Trajectory, Gaussian, Observed, Vec<f64>) {
+    let traj = Trajectory::new(Basis::new(8, Basis::default_width(8)), 4);
+    let pr = prior(&traj, seed);
+    let obs = Observed {
+        dofs: vec![0, 1],
+        phases: (0..m)
+            .map(|i| 0.2 + 0.6 * i as f64 / (m - 1) as f64)
+            .collect(),
+        noise: vec![(5e-4f64).powi(2), (3e-4f64).powi(2)],
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed + 100);
+    let values = (0..obs.len())
+        .map(|_| rng.random_range(-0.04..0.04))
+        .collect();
+    (traj, pr, obs, values)
+}
+
+#[test]
+fn batch_equals_recursive() {
+    for (m, seed) in [(1, 1), (7, 2), (25, 3)] {
+        let (traj, pr, obs, values) = setup(m.max(2), seed);
+        let (b, llb) = condition_batch(&traj, &pr, &obs, &values).unwrap();
+        let (r, llr) = condition_recursive(&traj, &pr, &obs, &values).unwrap();
+        let scale_m = pr.mean.amax();
+        let scale_c = pr.cov.amax();
+        assert!((&b.mean - &r.mean).amax() < 1e-9 * scale_m, "mean m={m}");
+        assert!((&b.cov - &r.cov).amax() < 1e-9 * scale_c, "cov m={m}");
+        assert!(
+            (llb - llr).abs() < 1e-8 * llb.abs().max(1.0),
+            "ll {llb} vs {llr}"
+        );
+    }
+}
+
+#[test]
+fn exact_marginal_matches_dense_brute_force() {
+    let (traj, pr, obs, values) = setup(12, 7);
+    let h = observation_matrix(&traj, &obs);
+    let noise: Vec<f64> = (0..obs.len()).map(|i| obs.noise[i % 2]).collect();
+    let s = &h * &pr.cov * h.transpose() + DMatrix::from_diagonal(&DVector::from_vec(noise));
+    let r = DVector::from_vec(values.clone()) - &h * &pr.mean;
+    let inv = s.clone().try_inverse().unwrap();
+    let n = obs.len() as f64;
+    let dense = -0.5
+        * (n * (2.0 * std::f64::consts::PI).ln()
+            + s.determinant().ln()
+            + (r.transpose() * inv * &r)[0]);
+    let exact = log_likelihood_exact(&traj, &pr, &obs, &values).unwrap();
+    assert!(
+        (exact - dense).abs() < 1e-6 * dense.abs(),
+        "{exact} vs {dense}"
+    );
+
+    // the per-step product uses only the 2x2 diagonal blocks of S with the prior
+    let mut per_step = 0.0;
+    for t in 0..obs.phases.len() {
+        let st = s.view((2 * t, 2 * t), (2, 2)).clone_owned();
+        let rt = r.rows(2 * t, 2).clone_owned();
+        let q = (rt.transpose() * st.clone().try_inverse().unwrap() * &rt)[0];
+        per_step += -0.5 * (2.0 * (2.0 * std::f64::consts::PI).ln() + st.determinant().ln() + q);
+    }
+    let ours = log_likelihood_per_step(&traj, &pr, &obs, &values).unwrap();
+    assert!(
+        (ours - per_step).abs() < 1e-6 * per_step.abs(),
+        "{ours} vs {per_step}"
+    );
+    // they differ: the product form ignores the correlations between steps
+    assert!((ours - exact).abs() > 1.0);
+}
+
+#[test]
+fn precomputed_gain_is_reused_across_observations() {
+    let (traj, pr, obs, values) = setup(10, 11);
+    let pre = Precomputed::new(&traj, &pr, &obs).unwrap();
+    let other: Vec<f64> = values.iter().map(|v| 0.5 * v + 0.001).collect();
+    for vals in [&values, &other] {
+        let (b, ll) = condition_batch(&traj, &pr, &obs, vals).unwrap();
+        assert!((pre.posterior_mean(vals).unwrap() - &b.mean).amax() < 1e-14);
+        assert_eq!(pre.posterior_cov(), &b.cov);
+        assert!((pre.log_likelihood(vals).unwrap() - ll).abs() < 1e-9);
+    }
+    // conditioning on exactly the predicted observations leaves the mean unchanged
+    let predicted: Vec<f64> = pre.predicted().iter().copied().collect();
+    assert!((pre.posterior_mean(&predicted).unwrap() - &pr.mean).amax() < 1e-15);
+    assert!(pre.log_likelihood(&values[1..]).is_err());
+}
+
+#[test]
+fn conditioned_mean_follows_low_noise_observations() {
+    // with small observation noise the posterior mean path passes through the observations
+    let (traj, pr, mut obs, values) = setup(6, 5);
+    obs.noise = vec![1e-12, 1e-12];
+    let (post, _) = condition_batch(&traj, &pr, &obs, &values).unwrap();
+    for (t, &z) in obs.phases.iter().enumerate() {
+        let y = traj.state(&post.mean, z);
+        assert!((y[0] - values[2 * t]).abs() < 1e-5);
+        assert!((y[1] - values[2 * t + 1]).abs() < 1e-5);
+    }
+}
