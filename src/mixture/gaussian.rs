@@ -1,0 +1,136 @@
+//! Gaussian building blocks shared by the E and M steps, written as scikit-learn's
+//! `_gaussian_mixture.py` writes them (`_estimate_gaussian_parameters`,
+//! `_compute_precision_cholesky`, `_compute_log_det_cholesky`,
+//! `_estimate_log_gaussian_prob`) so the same formulas give the same numbers.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::MixtureError;
+
+/// Soft counts, means and regularised covariances of the data under responsibilities.
+pub(crate) struct Suff {
+    /// `nk = sum_n resp[n, k] + 10 eps`.
+    pub nk: Vec<f64>,
+    /// `xk`: the responsibility-weighted mean of each component.
+    pub xk: Vec<DVector<f64>>,
+    /// `sk`: the responsibility-weighted covariance of each component plus `reg_covar I`.
+    pub sk: Vec<DMatrix<f64>>,
+}
+
+/// sklearn's `_estimate_gaussian_parameters(X, resp, reg_covar, "full")`.
+pub(crate) fn estimate_gaussian_parameters(
+    x: &DMatrix<f64>,
+    resp: &DMatrix<f64>,
+    reg_covar: f64,
+) -> Suff {
+    let (n, d) = x.shape();
+    let k = resp.ncols();
+    let nk: Vec<f64> = resp
+        .column_iter()
+        .map(|c| c.sum() + 10.0 * f64::EPSILON)
+        .collect();
+    // resp^T X, one row per component.
+    let rx = resp.tr_mul(x);
+    let xk: Vec<DVector<f64>> = (0..k).map(|j| rx.row(j).transpose() / nk[j]).collect();
+    let mut sk = Vec::with_capacity(k);
+    let mut diff = DMatrix::<f64>::zeros(n, d);
+    let mut weighted = DMatrix::<f64>::zeros(n, d);
+    for j in 0..k {
+        for c in 0..d {
+            let m = xk[j][c];
+            for r in 0..n {
+                let v = x[(r, c)] - m;
+                diff[(r, c)] = v;
+                weighted[(r, c)] = resp[(r, j)] * v;
+            }
+        }
+        let mut cov = weighted.tr_mul(&diff) / nk[j];
+        for i in 0..d {
+            cov[(i, i)] += reg_covar;
+        }
+        sk.push(cov);
+    }
+    Suff { nk, xk, sk }
+}
+
+/// sklearn's `_compute_precision_cholesky` for one full covariance: the upper-triangular
+/// `L^-T` where `covariance = L L^T`. Fails when the covariance is not positive-definite.
+pub(crate) fn precision_cholesky(
+    cov: &DMatrix<f64>,
+    component: usize,
+) -> Result<DMatrix<f64>, MixtureError> {
+    let d = cov.nrows();
+    let ill = || MixtureError::IllDefinedCovariance { component };
+    let chol = cov.clone().cholesky().ok_or_else(ill)?;
+    let l = chol.l();
+    let inv = l
+        .solve_lower_triangular(&DMatrix::identity(d, d))
+        .ok_or_else(ill)?;
+    let p = inv.transpose();
+    if p.iter().any(|v| !v.is_finite()) {
+        return Err(ill());
+    }
+    Ok(p)
+}
+
+/// sklearn's `_compute_log_det_cholesky` for one full matrix: the sum of the logs of the
+/// diagonal of a Cholesky factor.
+pub(crate) fn log_det_cholesky(chol: &DMatrix<f64>) -> f64 {
+    chol.diagonal().iter().map(|v| v.ln()).sum()
+}
+
+/// sklearn's `_estimate_log_gaussian_prob` (full): an `n x k` matrix of
+/// `log N(x_n | mean_k, (P_k P_k^T)^-1)` for precision Cholesky factors `P_k`.
+pub(crate) fn log_gaussian_prob(
+    x: &DMatrix<f64>,
+    means: &[DVector<f64>],
+    precisions_cholesky: &[DMatrix<f64>],
+) -> DMatrix<f64> {
+    let (n, d) = x.shape();
+    let k = means.len();
+    let mut out = DMatrix::<f64>::zeros(n, k);
+    let c = d as f64 * (2.0 * std::f64::consts::PI).ln();
+    for j in 0..k {
+        let p = &precisions_cholesky[j];
+        let log_det = log_det_cholesky(p);
+        // y = X P - mu^T P, exactly sklearn's order of operations.
+        let xp = x * p;
+        let mp = means[j].tr_mul(p);
+        for r in 0..n {
+            let mut s = 0.0;
+            for col in 0..d {
+                let y = xp[(r, col)] - mp[col];
+                s += y * y;
+            }
+            out[(r, j)] = -0.5 * (c + s) + log_det;
+        }
+    }
+    out
+}
+
+/// Row-wise log-sum-exp, as sklearn's `_logsumexp(a, axis=1)` computes it (the largest
+/// term factored out, the rest through `log1p`).
+pub(crate) fn logsumexp_rows(a: &DMatrix<f64>) -> DVector<f64> {
+    DVector::from_iterator(
+        a.nrows(),
+        a.row_iter().map(|row| {
+            let max = row.max();
+            if !max.is_finite() {
+                return max;
+            }
+            let mut count = 0.0;
+            let mut s = 0.0;
+            for &v in row.iter() {
+                if v == max {
+                    count += 1.0;
+                } else {
+                    s += (v - max).exp();
+                }
+            }
+            if s != 0.0 {
+                s /= count;
+            }
+            s.ln_1p() + f64::ln(count) + max
+        }),
+    )
+}
