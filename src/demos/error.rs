@@ -132,6 +132,14 @@ pub enum DemoError {
         /// The lowest tool height (m).
         lowest: f64,
     },
+    /// The tool does not move horizontally in the window after entering the wood.
+    #[error("{}:{line}: the tool does not move along the surface after entering the wood here, so the cut has no direction", .file.display())]
+    NoCutDirection {
+        /// The file.
+        file: PathBuf,
+        /// Line of the entry sample.
+        line: usize,
+    },
     /// `metadata.json` is missing a value, or is not valid JSON of the expected shape.
     #[error("{}: {message}", .path.display())]
     Metadata {
@@ -178,7 +186,8 @@ impl DemoError {
             | DemoError::NotARotation { file, .. }
             | DemoError::TimeNotIncreasing { file, .. }
             | DemoError::TooFewSamples { file, .. }
-            | DemoError::NoSurfaceCrossing { file, .. } => file,
+            | DemoError::NoSurfaceCrossing { file, .. }
+            | DemoError::NoCutDirection { file, .. } => file,
         }
     }
 
@@ -193,7 +202,8 @@ impl DemoError {
             | DemoError::NotARotation { line, .. }
             | DemoError::TimeNotIncreasing { line, .. }
             | DemoError::TooFewSamples { line, .. }
-            | DemoError::NoSurfaceCrossing { line, .. } => Some(*line),
+            | DemoError::NoSurfaceCrossing { line, .. }
+            | DemoError::NoCutDirection { line, .. } => Some(*line),
             _ => None,
         }
     }

@@ -5,14 +5,20 @@
 //! poses in the robot base frame. [`io`] reads a folder of them (CSV files, labels from
 //! sub-folder names, the wood surface height from `metadata.json`) and [`writer`] writes
 //! them back in either supported layout, byte for byte deterministic. Malformed input is
-//! a typed [`DemoError`] naming the file and line.
+//! a typed [`DemoError`] naming the file and line. [`prepare`] turns a loaded set into
+//! phase-aligned state vectors in each cut's local frame ([`frame`]), ready for
+//! regression onto the ProMP basis.
 
 pub mod error;
+pub mod frame;
 pub mod io;
+pub mod prepare;
 pub mod writer;
 
 pub use error::DemoError;
+pub use frame::{cut_frame, CutFrame};
 pub use io::{load_dir, read_csv, read_metadata, DemoSet, LoadOptions};
+pub use prepare::{prepare, PrepareParams, Prepared, PreparedDemo};
 pub use writer::{write_csv, write_metadata};
 
 use nalgebra::Isometry3;

@@ -83,6 +83,28 @@ impl Trajectory {
     }
 }
 
+impl Trajectory {
+    /// The cut start and end phases of a trajectory (e.g. a component's mean, giving the
+    /// `z_s_k`, `z_e_k` that drawn cuts are embedded into): where its height `pz` (DoF 2;
+    /// 0 is the wood surface in the local frame) first crosses below zero, and where it
+    /// last comes back up. Evaluated at `samples` evenly spaced phases with the crossings
+    /// interpolated linearly; `None` if it never goes below the surface and back.
+    pub fn cut_phases(&self, w: &DVector<f64>, samples: usize) -> Option<(f64, f64)> {
+        let zs = super::basis::even_phases(samples.max(2));
+        let states = self.states(w, &zs);
+        let pz: Vec<f64> = (0..zs.len()).map(|t| states[(t, 2)]).collect();
+        let cross = |i: usize| {
+            let (a, b) = (pz[i - 1], pz[i]);
+            zs[i - 1] + (zs[i] - zs[i - 1]) * (a / (a - b))
+        };
+        let s = (1..pz.len()).find(|&i| pz[i - 1] >= 0.0 && pz[i] < 0.0)?;
+        let e = (s + 1..pz.len())
+            .rev()
+            .find(|&i| pz[i - 1] < 0.0 && pz[i] >= 0.0)?;
+        Some((cross(s), cross(e)))
+    }
+}
+
 /// The pose of a state `[p, log q]` (first six entries): translation `p`, rotation
 /// `exp(log q)`.
 pub fn state_to_pose(y: &[f64]) -> Isometry3<f64> {
@@ -125,6 +147,27 @@ mod tests {
         assert!((c - dense).amax() < 1e-12);
         let states = traj.states(&mean, &[z, 0.9]);
         assert!((states.row(0).transpose() - traj.state(&mean, z)).amax() < 1e-12);
+    }
+
+    #[test]
+    fn cut_phases_of_a_dip() {
+        let basis = Basis::default();
+        let traj = Trajectory::new(basis.clone(), 3);
+        let zs = crate::promp::basis::even_phases(300);
+        // pz = (z - 0.3)(z - 0.7): below zero exactly between 0.3 and 0.7
+        let states = DMatrix::from_fn(300, 3, |t, d| {
+            if d == 2 {
+                (zs[t] - 0.3) * (zs[t] - 0.7)
+            } else {
+                0.0
+            }
+        });
+        let w = crate::promp::Ridge::new(&basis, &zs, 1e-9)
+            .unwrap()
+            .fit(&states);
+        let (s, e) = traj.cut_phases(&w, 1000).unwrap();
+        assert!((s - 0.3).abs() < 1e-3 && (e - 0.7).abs() < 1e-3, "{s} {e}");
+        assert!(traj.cut_phases(&DVector::zeros(60), 100).is_none());
     }
 
     #[test]

@@ -1,0 +1,358 @@
+//! Preparing demonstrations for learning: local frames, trimming, phase alignment,
+//! arc-length re-parameterisation of the cut, resampling, state vectors.
+//!
+//! Per demonstration ([`super::frame`] finds the cut and the local frame):
+//!
+//! 1. express every pose in the local frame (`local_H_tool = base_H_local^-1 base_H_tool`);
+//! 2. trim the still ends: the recording starts at the first sample from which the tool
+//!    moves faster than `still_speed` over the next `still_window`, and ends at the last
+//!    sample reached faster than that over the previous `still_window` (a windowed speed,
+//!    because at 100 Hz a 0.1 mm pose noise alone looks like 10 mm/s between samples);
+//!    the cut itself is never trimmed;
+//! 3. phase `z = (t - t_0) / T` over the trimmed recording, `T` its duration; the cut
+//!    starts at `z_s` and ends at `z_e`.
+//!
+//! Over all demonstrations: the mean cut start and end phases `mu_s`, `mu_e`. Then each
+//! demonstration is warped piecewise-linearly so its `z_s`, `z_e` land on `mu_s`, `mu_e`
+//! (approach `[0, z_s] → [0, mu_s]`, retract `[z_e, 1] → [mu_e, 1]`), **and inside the cut
+//! the phase follows travelled arc length in the board plane rather than time**: drawn
+//! cuts are sampled at equal arc length, and a carver slows down at entry and exit, so a
+//! time-based cut phase would put a drawing's points at the wrong phases (DESIGN.md,
+//! "Pitfalls"). Arc length is measured on the positions smoothed by a centred moving
+//! average over `arc_smoothing`, because sample-to-sample pose noise is as large as the
+//! sample spacing. Each demonstration is then resampled at `steps` evenly spaced phases
+//! (positions interpolated linearly, orientations by slerp) and its orientations turned
+//! into the study's quaternion logarithm with sign continuity ([`crate::promp::quat`]),
+//! all in the hemisphere of the data set's mean orientation.
+
+use super::frame::cut_frame;
+use super::{DemoError, DemoSet, Demonstration};
+use crate::promp::basis::even_phases;
+use crate::promp::quat;
+use nalgebra::{DMatrix, Isometry3, UnitQuaternion, Vector3};
+use std::path::PathBuf;
+
+/// Parameters of the preparation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrepareParams {
+    /// The study's window `w_avg` (s): how long the tool must stay below (above) the
+    /// surface after a crossing, and the samples that set the cut direction. Default
+    /// 0.25 s: 2–5 mm of cut at carving speeds, long enough to ignore a noisy graze,
+    /// short enough to follow the start of an arc.
+    pub window: f64,
+    /// Number of evenly spaced phase steps each demonstration is resampled to. Default
+    /// 200: about 40 samples per second of a 5 s demonstration, ten per basis function.
+    pub steps: usize,
+    /// Speed below which the tool counts as still when trimming the ends (m/s). Default
+    /// 0.005 (5 mm/s): well above what 0.1 mm of pose noise gives over `still_window`,
+    /// below any deliberate approach or cutting speed.
+    pub still_speed: f64,
+    /// Window over which the trimming speed is measured (s). Default 0.1.
+    pub still_window: f64,
+    /// Width of the moving average applied to positions before measuring the cut's arc
+    /// length (s). Default 0.1.
+    pub arc_smoothing: f64,
+}
+
+impl Default for PrepareParams {
+    fn default() -> Self {
+        PrepareParams {
+            window: 0.25,
+            steps: 200,
+            still_speed: 0.005,
+            still_window: 0.1,
+            arc_smoothing: 0.1,
+        }
+    }
+}
+
+/// One demonstration ready for regression.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreparedDemo {
+    /// Skill label, if any.
+    pub label: Option<String>,
+    /// Source file.
+    pub file: PathBuf,
+    /// The local frame in the robot base frame (`base_H_local`).
+    pub frame: Isometry3<f64>,
+    /// `steps x 6` states `[p, log q]` at the aligned phases, local frame, metres.
+    pub states: DMatrix<f64>,
+    /// Cut start phase of the trimmed recording before alignment (`z_s`).
+    pub cut_start: f64,
+    /// Cut end phase before alignment (`z_e`).
+    pub cut_end: f64,
+    /// Length of the cut in the board plane (m), on the smoothed path.
+    pub cut_length: f64,
+    /// Duration of the trimmed recording (s).
+    pub duration: f64,
+    /// Duration of the cut (s).
+    pub cut_duration: f64,
+}
+
+/// A prepared demonstration set.
+#[derive(Debug)]
+pub struct Prepared {
+    /// The demonstrations, in input order.
+    pub demos: Vec<PreparedDemo>,
+    /// The common phases of every demonstration's states (`steps` values, 0 to 1).
+    pub phases: Vec<f64>,
+    /// Mean cut start phase `mu_s`: every cut starts here after alignment.
+    pub cut_start: f64,
+    /// Mean cut end phase `mu_e`.
+    pub cut_end: f64,
+    /// The orientation whose hemisphere the quaternion logarithms are taken in.
+    pub reference: UnitQuaternion<f64>,
+    /// Demonstrations that could not be prepared (when skipping bad files).
+    pub skipped: Vec<DemoError>,
+}
+
+/// Positions and orientations of one demonstration at the aligned phases.
+type Resampled = (Vec<Vector3<f64>>, Vec<UnitQuaternion<f64>>);
+
+/// Per-demonstration result of the first pass.
+struct Stage1 {
+    demo: Demonstration, // trimmed, local frame
+    frame: Isometry3<f64>,
+    cut_times: (f64, f64),
+    /// (time, fraction of cut arc length) from the cut start to its end.
+    arc: Vec<(f64, f64)>,
+    cut_length: f64,
+}
+
+/// Prepares a loaded set. With `skip_bad`, demonstrations that fail (e.g. no surface
+/// crossing) are left out and reported in [`Prepared::skipped`]; otherwise the first
+/// failure is returned.
+pub fn prepare(
+    set: &DemoSet,
+    params: &PrepareParams,
+    skip_bad: bool,
+) -> Result<Prepared, DemoError> {
+    let surface_z = set.metadata.surface_z;
+    let mut stage = Vec::new();
+    let mut skipped = Vec::new();
+    for demo in &set.demos {
+        match stage1(demo, surface_z, params) {
+            Ok(s) => stage.push(s),
+            Err(e) if skip_bad => skipped.push(e),
+            Err(e) => return Err(e),
+        }
+    }
+    if stage.is_empty() {
+        return Err(DemoError::NoDemonstrations {
+            dir: set.dir.clone(),
+            skipped: skipped.len() + set.skipped.len(),
+        });
+    }
+    let phase = |s: &Stage1, t: f64| {
+        let t0 = s.demo.times[0];
+        (t - t0) / (s.demo.times[s.demo.times.len() - 1] - t0)
+    };
+    let n = stage.len() as f64;
+    let mu_s = stage.iter().map(|s| phase(s, s.cut_times.0)).sum::<f64>() / n;
+    let mu_e = stage.iter().map(|s| phase(s, s.cut_times.1)).sum::<f64>() / n;
+    let phases = even_phases(params.steps.max(2));
+
+    let mut resampled: Vec<Resampled> = Vec::new();
+    for s in &stage {
+        let zs = phase(s, s.cut_times.0);
+        let ze = phase(s, s.cut_times.1);
+        let (t0, t1) = (s.demo.times[0], s.demo.times[s.demo.times.len() - 1]);
+        let mut ps = Vec::with_capacity(phases.len());
+        let mut qs = Vec::with_capacity(phases.len());
+        for &zeta in &phases {
+            let t = if zeta <= mu_s {
+                t0 + (zeta / mu_s) * zs * (t1 - t0)
+            } else if zeta >= mu_e {
+                t0 + (ze + (zeta - mu_e) / (1.0 - mu_e) * (1.0 - ze)) * (t1 - t0)
+            } else {
+                time_at_fraction(&s.arc, (zeta - mu_s) / (mu_e - mu_s))
+            };
+            let pose = pose_at(&s.demo, t);
+            ps.push(pose.translation.vector);
+            qs.push(pose.rotation);
+        }
+        resampled.push((ps, qs));
+    }
+    let all: Vec<UnitQuaternion<f64>> = resampled
+        .iter()
+        .flat_map(|(_, q)| q.iter().copied())
+        .collect();
+    let reference = quat::mean_rotation(&all);
+
+    let demos = stage
+        .iter()
+        .zip(resampled)
+        .map(|(s, (ps, qs))| {
+            let logs = quat::log_continuous(&qs, &reference);
+            let states = DMatrix::from_fn(phases.len(), 6, |t, d| {
+                if d < 3 {
+                    ps[t][d]
+                } else {
+                    logs[t][d - 3]
+                }
+            });
+            let t0 = s.demo.times[0];
+            PreparedDemo {
+                label: s.demo.label.clone(),
+                file: s.demo.file.clone(),
+                frame: s.frame,
+                states,
+                cut_start: phase(s, s.cut_times.0),
+                cut_end: phase(s, s.cut_times.1),
+                cut_length: s.cut_length,
+                duration: s.demo.times[s.demo.times.len() - 1] - t0,
+                cut_duration: s.cut_times.1 - s.cut_times.0,
+            }
+        })
+        .collect();
+    Ok(Prepared {
+        demos,
+        phases,
+        cut_start: mu_s,
+        cut_end: mu_e,
+        reference,
+        skipped,
+    })
+}
+
+fn stage1(
+    demo: &Demonstration,
+    surface_z: f64,
+    params: &PrepareParams,
+) -> Result<Stage1, DemoError> {
+    let cf = cut_frame(demo, surface_z, params.window)?;
+    let inv = cf.frame.inverse();
+    let local: Vec<Isometry3<f64>> = demo.poses.iter().map(|p| inv * p).collect();
+    let (a, b) = trim(&demo.times, &local, params, cf.start_index, cf.end_index);
+    let trimmed = Demonstration {
+        label: demo.label.clone(),
+        file: demo.file.clone(),
+        times: demo.times[a..=b].to_vec(),
+        poses: local[a..=b].to_vec(),
+        lines: demo
+            .lines
+            .get(a..=b)
+            .map(|l| l.to_vec())
+            .unwrap_or_default(),
+    };
+    let (arc, cut_length) = cut_arc(&trimmed, (cf.start_time, cf.end_time), params.arc_smoothing);
+    Ok(Stage1 {
+        demo: trimmed,
+        frame: cf.frame,
+        cut_times: (cf.start_time, cf.end_time),
+        arc,
+        cut_length,
+    })
+}
+
+/// First and last sample kept after trimming the still ends (never inside the cut).
+fn trim(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    params: &PrepareParams,
+    s: usize,
+    e: usize,
+) -> (usize, usize) {
+    let n = times.len();
+    let p = |i: usize| poses[i].translation.vector;
+    let fast =
+        |i: usize, j: usize| (p(j) - p(i)).norm() > params.still_speed * (times[j] - times[i]);
+    let mut a = 0;
+    for i in 0..n {
+        let j = (i..n)
+            .find(|&j| times[j] >= times[i] + params.still_window)
+            .unwrap_or(n - 1);
+        if j > i && fast(i, j) {
+            a = i;
+            break;
+        }
+    }
+    let mut b = n - 1;
+    for j in (0..n).rev() {
+        let i = (0..=j)
+            .rev()
+            .find(|&i| times[i] <= times[j] - params.still_window)
+            .unwrap_or(0);
+        if j > i && fast(i, j) {
+            b = j;
+            break;
+        }
+    }
+    (a.min(s - 1), b.max(e))
+}
+
+/// Position `i` smoothed by a centred moving average of up to `half` samples on each
+/// side, using only samples in `lo..=hi` (the cut), always symmetric so that steady
+/// motion is not biased.
+fn smoothed(demo: &Demonstration, i: usize, half: usize, (lo, hi): (usize, usize)) -> Vector3<f64> {
+    let k = half.min(i - lo).min(hi - i);
+    let sum: Vector3<f64> = (i - k..=i + k)
+        .map(|j| demo.poses[j].translation.vector)
+        .sum();
+    sum / (2 * k + 1) as f64
+}
+
+/// The cut's (time, arc fraction) table from its start to its end time, and its length in
+/// the board plane. The end points are the interpolated surface crossings; the samples
+/// between them are smoothed within the cut only (smoothing across the entry would mix in
+/// the approach). A tiny share of elapsed time is mixed into the fraction so it is
+/// strictly increasing even where the tool pauses.
+fn cut_arc(demo: &Demonstration, (ts, te): (f64, f64), width: f64) -> (Vec<(f64, f64)>, f64) {
+    let n = demo.times.len();
+    let dt = (demo.times[n - 1] - demo.times[0]) / (n - 1) as f64;
+    let half = (0.5 * width / dt).round() as usize;
+    let at = |t: f64| {
+        let k = demo.times.partition_point(|&x| x <= t).clamp(1, n - 1);
+        let (t0, t1) = (demo.times[k - 1], demo.times[k]);
+        let f = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+        demo.poses[k - 1].translation.vector * (1.0 - f) + demo.poses[k].translation.vector * f
+    };
+    let inside: Vec<usize> = (0..n)
+        .filter(|&i| demo.times[i] > ts && demo.times[i] < te)
+        .collect();
+    let mut pts = vec![(ts, at(ts))];
+    if let (Some(&lo), Some(&hi)) = (inside.first(), inside.last()) {
+        for &i in &inside {
+            pts.push((demo.times[i], smoothed(demo, i, half, (lo, hi))));
+        }
+    }
+    pts.push((te, at(te)));
+    let mut cum = vec![0.0];
+    for w in pts.windows(2) {
+        let d = w[1].1 - w[0].1;
+        cum.push(cum[cum.len() - 1] + d.x.hypot(d.y));
+    }
+    let length = cum[cum.len() - 1];
+    let eps = 1e-6 * length.max(1e-9);
+    let total = length + eps;
+    let table = pts
+        .iter()
+        .zip(&cum)
+        .map(|((t, _), c)| (*t, (c + eps * (t - ts) / (te - ts)) / total))
+        .collect();
+    (table, length)
+}
+
+fn time_at_fraction(table: &[(f64, f64)], f: f64) -> f64 {
+    let k = table
+        .partition_point(|&(_, x)| x <= f)
+        .clamp(1, table.len() - 1);
+    let (t0, f0) = table[k - 1];
+    let (t1, f1) = table[k];
+    t0 + (t1 - t0) * ((f - f0) / (f1 - f0)).clamp(0.0, 1.0)
+}
+
+/// The pose at time `t`, interpolated (linear position, slerp orientation).
+fn pose_at(demo: &Demonstration, t: f64) -> Isometry3<f64> {
+    let n = demo.times.len();
+    let k = demo.times.partition_point(|&x| x <= t).clamp(1, n - 1);
+    let (t0, t1) = (demo.times[k - 1], demo.times[k]);
+    let f = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+    let (a, b) = (&demo.poses[k - 1], &demo.poses[k]);
+    let p = a.translation.vector * (1.0 - f) + b.translation.vector * f;
+    let q = a
+        .rotation
+        .try_slerp(&b.rotation, f, 1e-12)
+        .unwrap_or(a.rotation);
+    Isometry3::from_parts(p.into(), q)
+}
