@@ -36,6 +36,15 @@ codes! {
     INVALID_TOKEN = "E0101", "a character or number the lexer does not understand";
     UNEXPECTED_TOKEN = "E0102", "the parser expected something else here";
     UNCLOSED_DELIMITER = "E0103", "an opening bracket without its closing partner";
+    MISMATCHED_DELIMITER = "E0104", "a closing bracket that matches no opening one";
+    MISSING_EQUALS = "E0105", "a setting, override or named argument without `=`";
+    MISSING_BLOCK = "E0106", "a `for`, `if`, `pattern` or transform header without `{` on its line";
+    ELSE_WITHOUT_IF = "E0107", "an `else` that follows no `if`";
+    UNKNOWN_DIRECTION = "E0108", "an arc direction other than `cw` or `ccw`";
+    UNKNOWN_GEOMETRY = "E0109", "a `cut` of something other than `line`, `arc` or `polyline`";
+    BAD_UNITS = "E0110", "`units` followed by something other than a length unit";
+    UNKNOWN_STATEMENT = "E0111", "a line that starts with a name but is no pattern call";
+    POSITIONAL_AFTER_NAMED = "E0112", "a positional argument after a named one";
     // -- end of lexing and parsing (syntax) --
 
     // Names, types and units (eval).

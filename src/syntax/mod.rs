@@ -1,8 +1,53 @@
 //! Syntax: from source text to an AST with spans.
 //!
-//! [`lexer`] turns text into tokens with logos (units are number suffixes), [`parser`]
-//! builds the [`ast`] with chumsky and recovers from errors at statement level and inside
-//! nested delimiters. Parsing never fails: the result always has a program (possibly
-//! with error nodes) and the diagnostics found on the way.
+//! [`lexer`] turns text into tokens with logos (units are number suffixes), [`layout`]
+//! drops newlines inside brackets and balances delimiters, [`parser`] builds the
+//! [`ast`] with chumsky and recovers from errors at statement level and inside nested
+//! delimiters. The normative grammar is `grammar/carve.ebnf`.
+//!
+//! [`parse`] never fails and never panics. Its result keeps two invariants, checked
+//! by the tests:
+//!
+//! - no error diagnostic implies no `Error` node anywhere in the program;
+//! - an `Error` node implies at least one error diagnostic.
 
 pub mod ast;
+pub mod layout;
+pub mod lexer;
+mod parser;
+
+use crate::diag::Diagnostic;
+use crate::span::{FileId, Span};
+
+/// The result of parsing one file.
+#[derive(Debug, Clone)]
+pub struct Parse {
+    /// The program, with `Error` nodes where the text did not parse.
+    pub program: ast::Program,
+    /// Lexing and parsing diagnostics in source order.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// Lexes and parses `text`, the contents of `file`.
+pub fn parse(file: FileId, text: &str) -> Parse {
+    let tokens = layout::tokenize(file, text);
+    let eof = Span::new(file, text.len()..text.len());
+    let (program, errors) = parser::parse_tokens(&tokens.tokens, eof);
+    let mut diagnostics = tokens.diagnostics;
+    let parse_diags = parser::to_diagnostics(errors);
+    // A parse error at a synthetic closer or at a span the lexer already reported
+    // repeats that report.
+    for d in parse_diags {
+        if !diagnostics
+            .iter()
+            .any(|l| l.span.start <= d.span.start && d.span.end <= l.span.end.max(l.span.start + 1))
+        {
+            diagnostics.push(d);
+        }
+    }
+    diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
+    Parse {
+        program,
+        diagnostics,
+    }
+}

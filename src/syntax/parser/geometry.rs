@@ -1,0 +1,136 @@
+//! `cut` statements and their geometry: `line`, `arc` (two forms), `polyline`
+//! (grammar rules `cut`, `geometry`, `direction`).
+
+use super::{ident, kw, named_args, skip_except, Ex, In, Issue};
+use crate::diag::{codes, did_you_mean};
+use crate::span::{Span, Spanned};
+use crate::syntax::ast::{Direction, Expr, Geometry, StmtKind};
+use crate::syntax::lexer::Token;
+use chumsky::prelude::*;
+
+/// The geometry words after `cut`.
+const GEOMETRIES: &[&str] = &["line", "arc", "polyline"];
+
+/// `cut = "cut" geometry [ "with" named_args ]`
+pub(super) fn cut<'a>(
+    expr: impl Parser<'a, In<'a>, Expr, Ex<'a>> + Clone + 'a,
+) -> impl Parser<'a, In<'a>, StmtKind, Ex<'a>> + Clone {
+    just(Token::Cut)
+        .ignore_then(geometry(expr.clone()))
+        .then(
+            just(Token::With)
+                .ignore_then(named_args(expr, 1).labelled("override"))
+                .or_not(),
+        )
+        .map(|(geometry, overrides)| StmtKind::Cut {
+            geometry,
+            overrides: overrides.unwrap_or_default(),
+        })
+        .labelled("`cut`")
+        .as_context()
+        .boxed()
+}
+
+/// `geometry = line | arc_center | arc_points | polyline`
+fn geometry<'a>(
+    expr: impl Parser<'a, In<'a>, Expr, Ex<'a>> + Clone + 'a,
+) -> impl Parser<'a, In<'a>, Spanned<Geometry>, Ex<'a>> + Clone {
+    let line = kw("line")
+        .ignore_then(kw("from"))
+        .ignore_then(expr.clone())
+        .then_ignore(kw("to"))
+        .then(expr.clone())
+        .map(|(from, to)| Geometry::Line { from, to });
+
+    let arc_center = kw("center")
+        .ignore_then(expr.clone())
+        .then_ignore(kw("radius"))
+        .then(expr.clone())
+        .then_ignore(kw("from"))
+        .then(expr.clone())
+        .then_ignore(kw("to"))
+        .then(expr.clone())
+        .then(direction())
+        .map(|((((center, radius), start), end), dir)| match dir {
+            Some(dir) => Geometry::ArcCenter {
+                center,
+                radius,
+                start,
+                end,
+                dir,
+            },
+            None => Geometry::Error,
+        });
+    let arc_points = kw("from")
+        .ignore_then(expr.clone())
+        .then_ignore(kw("to"))
+        .then(expr.clone())
+        .then_ignore(kw("radius"))
+        .then(expr.clone())
+        .then(direction())
+        .map(|(((from, to), radius), dir)| match dir {
+            Some(dir) => Geometry::ArcPoints {
+                from,
+                to,
+                radius,
+                dir,
+            },
+            None => Geometry::Error,
+        });
+    let arc = kw("arc").ignore_then(arc_center.or(arc_points));
+
+    let polyline = kw("polyline").ignore_then(expr).map(Geometry::Polyline);
+
+    choice((line, arc, polyline, unknown_geometry()))
+        .spanned()
+        .labelled("`line`, `arc` or `polyline`")
+}
+
+/// A name after `cut` that is no geometry (E0109), with "did you mean".
+fn unknown_geometry<'a>() -> impl Parser<'a, In<'a>, Geometry, Ex<'a>> + Clone {
+    ident()
+        .filter(|name| !GEOMETRIES.contains(&name.node.as_str()))
+        .then_ignore(skip_until_with())
+        .validate(|name, _, emitter| {
+            let mut issue = Issue::new(
+                codes::UNKNOWN_GEOMETRY,
+                format!("unknown geometry `{}`", name.node),
+            )
+            .label("expected `line`, `arc` or `polyline`");
+            issue = match did_you_mean(&name.node, GEOMETRIES.iter().copied()) {
+                Some(g) => issue.help(format!("did you mean `{g}`?")),
+                None => issue.help("a cut is a `line`, an `arc` or a `polyline`"),
+            };
+            emitter.emit(issue.at(name.span));
+            Geometry::Error
+        })
+}
+
+/// Skips the rest of a broken geometry, but not its `with` overrides.
+fn skip_until_with<'a>() -> impl Parser<'a, In<'a>, (), Ex<'a>> + Clone {
+    skip_except(&[Token::With]).or_not().ignored()
+}
+
+/// `direction = "cw" | "ccw"`; any other name is E0108 (and `None`).
+fn direction<'a>() -> impl Parser<'a, In<'a>, Option<Spanned<Direction>>, Ex<'a>> + Clone {
+    let known = kw("cw")
+        .to(Direction::Cw)
+        .or(kw("ccw").to(Direction::Ccw))
+        .spanned()
+        .map(Some);
+    let unknown = ident().validate(|name, _, emitter| {
+        let mut issue = Issue::new(
+            codes::UNKNOWN_DIRECTION,
+            format!("unknown direction `{}`, expected `cw` or `ccw`", name.node),
+        )
+        .label("not a direction");
+        issue = match did_you_mean(&name.node, ["cw", "ccw"]) {
+            Some(d) => issue.help(format!("did you mean `{d}`?")),
+            None => issue.help("`cw` turns clockwise, `ccw` counter-clockwise (seen from above)"),
+        };
+        let span: Span = name.span;
+        emitter.emit(issue.at(span));
+        None
+    });
+    known.or(unknown).labelled("`cw` or `ccw`")
+}
