@@ -45,6 +45,7 @@ codes! {
     BAD_UNITS = "E0110", "`units` followed by something other than a length unit";
     UNKNOWN_STATEMENT = "E0111", "a line that starts with a name but is no pattern call";
     POSITIONAL_AFTER_NAMED = "E0112", "a positional argument after a named one";
+    CHAINED_COMPARISON = "E0113", "comparisons chained without `&&` (`a < b < c`)";
     // -- end of lexing and parsing (syntax) --
 
     // Names, types and units (eval).

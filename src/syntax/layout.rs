@@ -78,9 +78,9 @@ fn lex_error(e: LexError, span: Span, text: &str) -> Diagnostic {
             }
             d
         }
-        LexError::UnterminatedString => {
-            Diagnostic::error(code, span, "unterminated string").with_help("add the closing `\"`")
-        }
+        LexError::UnterminatedString => Diagnostic::error(code, span, "unterminated string")
+            .with_primary_label("this string is never closed")
+            .with_help("add the closing `\"` on the same line"),
         LexError::BadEscape(c) => Diagnostic::error(code, span, format!("unknown escape `\\{c}`"))
             .with_help("strings know `\\\"`, `\\\\`, `\\n` and `\\t`"),
         LexError::UnterminatedComment => {

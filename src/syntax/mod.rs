@@ -12,6 +12,7 @@
 //! - an `Error` node implies at least one error diagnostic.
 
 pub mod ast;
+pub mod dump;
 pub mod layout;
 pub mod lexer;
 mod parser;

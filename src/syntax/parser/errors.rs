@@ -128,20 +128,43 @@ fn expected_found(
         .with_primary_label("the arc needs a direction")
         .with_help("end the arc with `cw` (clockwise) or `ccw` (counter-clockwise)");
     }
-    let ends = ["operator", "end of line"];
+    let is_cmp = matches!(
+        found,
+        Some(Token::EqEq | Token::NotEq | Token::Lt | Token::Le | Token::Gt | Token::Ge)
+    );
+    if is_cmp && !names.iter().any(|n| n == "expression") {
+        return Diagnostic::error(
+            codes::CHAINED_COMPARISON,
+            span,
+            format!("comparison operators cannot be chained, found a second {found_text}"),
+        )
+        .with_primary_label("second comparison")
+        .with_help("join two comparisons with `&&`: `a < b && b < c`");
+    }
+    if at_line_end && names.iter().any(|n| n == "`=`") {
+        return Diagnostic::error(
+            codes::MISSING_EQUALS,
+            span,
+            format!("expected `=` and a value, found {found_text}"),
+        )
+        .with_primary_label("expected `=` here")
+        .with_help("settings and overrides are written `name=value`");
+    }
+    // Operators can follow any complete expression; listing them hides the real
+    // alternatives ("expected `with` or end of line").
+    let operators = [
+        "`.`", "`&&`", "`||`", "`+`", "`-`", "`*`", "`/`", "`%`", "`==`", "`!=`", "`<`", "`<=`",
+        "`>`", "`>=`",
+    ];
     let essential: Vec<String> = names
         .iter()
-        .filter(|n| !ends.contains(&n.as_str()))
+        .filter(|n| !operators.contains(&n.as_str()))
         .cloned()
         .collect();
-    let shown = if essential.is_empty() || names.len() <= 3 {
-        names
+    let shown = if essential.is_empty() {
+        vec!["operator".to_string()]
     } else {
-        let mut e = essential;
-        if names_contains(expected, "end of line") {
-            e.push("end of line".into());
-        }
-        e
+        essential
     };
     let mut d = Diagnostic::error(
         codes::UNEXPECTED_TOKEN,
@@ -153,10 +176,4 @@ fn expected_found(
         d = d.with_note(format!("while parsing a {ctx}"));
     }
     d
-}
-
-fn names_contains(expected: &[RichPattern<'_, Token<'_>>], label: &str) -> bool {
-    expected
-        .iter()
-        .any(|p| matches!(p, RichPattern::Label(l) if l == label))
 }

@@ -1,0 +1,89 @@
+//! Parser snapshots: every `tests/syntax/*.carve` parses without diagnostics, and its
+//! AST (in the compact form of `carvec::syntax::dump`) is snapshotted. The examples
+//! and the standard library parse clean too.
+
+use carvec::span::FileId;
+use carvec::syntax::{dump, parse};
+use std::fs;
+use std::path::Path;
+
+#[test]
+fn syntax_cases_parse_clean_and_match_their_snapshots() {
+    insta::glob!("syntax/*.carve", |path| {
+        let text = fs::read_to_string(path).unwrap();
+        let parsed = parse(FileId(0), &text);
+        assert!(
+            parsed.diagnostics.is_empty(),
+            "{}: {:#?}",
+            path.display(),
+            parsed.diagnostics
+        );
+        assert!(!dump::has_error_nodes(&parsed.program));
+        insta::assert_snapshot!(dump::dump(&parsed.program));
+    });
+}
+
+fn carve_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            carve_files(&p, out);
+        } else if p.extension().is_some_and(|x| x == "carve") {
+            out.push(p);
+        }
+    }
+}
+
+#[test]
+fn examples_and_standard_library_parse_clean() {
+    let mut files = Vec::new();
+    carve_files(Path::new("examples"), &mut files);
+    carve_files(Path::new("stdlib"), &mut files);
+    for path in files {
+        let text = fs::read_to_string(&path).unwrap();
+        let parsed = parse(FileId(0), &text);
+        assert!(
+            parsed.diagnostics.is_empty(),
+            "{}: {:#?}",
+            path.display(),
+            parsed.diagnostics
+        );
+        assert!(
+            !dump::has_error_nodes(&parsed.program),
+            "{}",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn doc_comments_attach_to_the_next_pattern_only() {
+    let text = "/// First line.\n///\n/// Third.\npattern p() {\n}\n/// stray\nlet x = 1\n";
+    let parsed = parse(FileId(0), text);
+    assert!(parsed.diagnostics.is_empty());
+    match &parsed.program.items[0].node {
+        carvec::syntax::ast::StmtKind::Pattern { doc, .. } => {
+            assert_eq!(doc.as_deref(), Some("First line.\n\nThird."));
+        }
+        other => panic!("expected a pattern, got {other:?}"),
+    }
+    assert_eq!(parsed.program.items.len(), 2);
+}
+
+#[test]
+fn spans_carry_the_file_id() {
+    let parsed = parse(FileId(7), "let x = 1 + 2\n");
+    let stmt = &parsed.program.items[0];
+    assert_eq!(stmt.span.file, FileId(7));
+    assert_eq!(parsed.program.span.file, FileId(7));
+    match &stmt.node {
+        carvec::syntax::ast::StmtKind::Let { value, .. } => {
+            assert_eq!(value.span.file, FileId(7));
+            assert_eq!(value.span.range(), 8..13);
+        }
+        other => panic!("{other:?}"),
+    }
+}
