@@ -8,6 +8,7 @@
 //!   [`drawing::Drawing`] of cuts; [`geom`] samples each cut into observations;
 //! - [`promp`], [`demos`], [`mixture`], [`library`]: learning a skill library of
 //!   probabilistic movement primitives from demonstrations;
+//! - [`motion`]: travel between cuts, sampling, trajectory checks and output formats;
 //! - [`diag`]: the one diagnostic type every stage reports with;
 //! - [`cli`]: the `carvec` command.
 
@@ -18,6 +19,7 @@ pub mod drawing;
 pub mod eval;
 pub mod geom;
 pub mod library;
+pub mod motion;
 pub mod mixture;
 pub mod promp;
 pub mod span;

@@ -1,0 +1,102 @@
+//! `.csv`: a header row `t,x,y,z,qx,qy,qz,qw,kind,cut` and one row per sample, for
+//! spreadsheets and plotting. No metadata: use `.traj` or `.json` when the tool transform
+//! or the period must travel with the samples. `cut` is empty when a sample has none.
+
+use super::{
+    number, pose_from, push_fixed, xyzw, ParseError, Parsed, Program, TrajectoryFormat,
+    DECIMALS_LINEAR, DECIMALS_QUAT,
+};
+use crate::motion::{Sample, SegmentKind};
+use std::fmt::Write as _;
+
+/// The header row.
+pub const HEADER: &str = "t,x,y,z,qx,qy,qz,qw,kind,cut";
+
+/// The `.csv` dialect.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Csv;
+
+impl TrajectoryFormat for Csv {
+    fn name(&self) -> &'static str {
+        "csv"
+    }
+
+    fn extension(&self) -> &'static str {
+        "csv"
+    }
+
+    fn write(&self, program: &Program) -> String {
+        let samples = &program.trajectory.samples;
+        let mut out = String::with_capacity(110 * samples.len() + 64);
+        out.push_str(HEADER);
+        out.push('\n');
+        for s in samples {
+            push_fixed(&mut out, s.t, DECIMALS_LINEAR);
+            for v in s.pose.position.iter() {
+                out.push(',');
+                push_fixed(&mut out, *v, DECIMALS_LINEAR);
+            }
+            for v in xyzw(&s.pose) {
+                out.push(',');
+                push_fixed(&mut out, v, DECIMALS_QUAT);
+            }
+            out.push(',');
+            out.push_str(s.kind.name());
+            out.push(',');
+            if let Some(c) = s.cut {
+                let _ = write!(out, "{c}");
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    fn parse(&self, text: &str) -> Result<Parsed, ParseError> {
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .from_reader(text.as_bytes());
+        let headers = reader
+            .headers()
+            .map_err(|e| ParseError::new(1, format!("unreadable header row: {e}")))?
+            .clone();
+        let found: Vec<&str> = headers.iter().collect();
+        if found.join(",") != HEADER {
+            return Err(ParseError::new(1, format!("expected header `{HEADER}`, found `{}`", found.join(","))));
+        }
+        let names: Vec<&str> = HEADER.split(',').collect();
+        let mut samples = Vec::new();
+        for (i, record) in reader.records().enumerate() {
+            let line = i + 2;
+            let r = record.map_err(|e| ParseError::new(line, format!("unreadable row: {e}")))?;
+            if r.len() != 10 {
+                return Err(ParseError::new(line, format!("expected 10 columns, found {}", r.len())));
+            }
+            let mut v = [0.0; 8];
+            for (k, slot) in v.iter_mut().enumerate() {
+                *slot = number(&r[k], names[k], line)?;
+            }
+            let kind = SegmentKind::from_name(&r[8])
+                .ok_or_else(|| ParseError::new(line, format!("unknown segment kind `{}`", &r[8])))?;
+            let cut = match &r[9] {
+                "" => None,
+                c => Some(
+                    c.parse::<usize>()
+                        .map_err(|_| ParseError::new(line, format!("cut index is not a number: `{c}`")))?,
+                ),
+            };
+            samples.push(Sample {
+                t: v[0],
+                pose: pose_from(&[v[1], v[2], v[3], v[4], v[5], v[6], v[7]]),
+                kind,
+                cut,
+            });
+        }
+        Ok(Parsed {
+            period: None,
+            meta: None,
+            home: None,
+            samples,
+            cuts: Vec::new(),
+        })
+    }
+}

@@ -1,0 +1,192 @@
+//! `.json`: the samples of `.traj` plus per-cut metadata and, where the compile provides
+//! them, the adapted distributions (for controllers that evaluate the ProMP online).
+//!
+//! One object; every field on its own line, every sample one compact array
+//! `[t, x, y, z, qx, qy, qz, qw, kind, cut]` on its own line (cut `null` when none), numbers
+//! rounded to the fixed decimals of the other formats. See `docs/formats.md`.
+
+use super::{
+    pose_from, xyzw, CutMeta, Meta, ParseError, Parsed, Program, ToolInfo, TrajectoryFormat,
+    DECIMALS_LINEAR, DECIMALS_QUAT,
+};
+use crate::motion::{Pose, Sample, SegmentKind};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+/// The `format` field's value.
+pub const FORMAT_NAME: &str = "carvec-trajectory";
+/// The `version` field's value.
+pub const VERSION: u32 = 1;
+
+/// The `.json` dialect.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Json;
+
+fn round(x: f64, decimals: u32) -> f64 {
+    let s = 10f64.powi(decimals as i32);
+    let r = (x * s).round() / s;
+    if r == 0.0 {
+        0.0
+    } else {
+        r
+    }
+}
+
+/// A pose as written: position and `[qx, qy, qz, qw]`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct PoseDto {
+    position: [f64; 3],
+    orientation: [f64; 4],
+}
+
+impl PoseDto {
+    fn from(p: &Pose) -> Self {
+        let q = xyzw(p).map(|v| round(v, DECIMALS_QUAT));
+        PoseDto {
+            position: [0, 1, 2].map(|i| round(p.position[i], DECIMALS_LINEAR)),
+            orientation: q,
+        }
+    }
+
+    fn pose(&self) -> Pose {
+        let (p, q) = (self.position, self.orientation);
+        pose_from(&[p[0], p[1], p[2], q[0], q[1], q[2], q[3]])
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct ToolDto {
+    name: String,
+    flange_to_tcp: PoseDto,
+    f_t_ee: Vec<f64>,
+}
+
+fn field(out: &mut String, name: &str, value: &impl Serialize) {
+    let text = serde_json::to_string(value).expect("plain data serialises");
+    out.push_str(&format!("  {}: {text},\n", serde_json::to_string(name).expect("a string")));
+}
+
+fn sample_row(s: &Sample) -> Value {
+    let mut row: Vec<Value> = vec![round(s.t, DECIMALS_LINEAR).into()];
+    row.extend(s.pose.position.iter().map(|v| Value::from(round(*v, DECIMALS_LINEAR))));
+    row.extend(xyzw(&s.pose).iter().map(|v| Value::from(round(*v, DECIMALS_QUAT))));
+    row.push(s.kind.name().into());
+    row.push(s.cut.map_or(Value::Null, Value::from));
+    Value::Array(row)
+}
+
+impl TrajectoryFormat for Json {
+    fn name(&self) -> &'static str {
+        "json"
+    }
+
+    fn extension(&self) -> &'static str {
+        "json"
+    }
+
+    fn write(&self, program: &Program) -> String {
+        let traj = program.trajectory;
+        let meta = program.meta;
+        let mut out = String::with_capacity(150 * traj.samples.len() + 4096);
+        out.push_str("{\n");
+        field(&mut out, "format", &FORMAT_NAME);
+        field(&mut out, "version", &VERSION);
+        field(&mut out, "units", &serde_json::json!({"length": "m", "time": "s"}));
+        field(&mut out, "frame", &"robot base");
+        field(&mut out, "quaternion_order", &["x", "y", "z", "w"]);
+        field(&mut out, "period", &round(traj.period, 9));
+        field(&mut out, "duration", &round(traj.duration(), DECIMALS_LINEAR));
+        let tool = ToolDto {
+            name: meta.tool.name.clone(),
+            flange_to_tcp: PoseDto::from(&meta.tool.flange_to_tcp),
+            f_t_ee: meta.tool.f_t_ee_column_major().map(|v| round(v, DECIMALS_QUAT)).to_vec(),
+        };
+        field(&mut out, "tool", &tool);
+        field(&mut out, "library", &meta.library);
+        field(&mut out, "source", &meta.source);
+        field(&mut out, "generator", &format!("carvec {}", env!("CARGO_PKG_VERSION")));
+        field(&mut out, "home", &PoseDto::from(&traj.home));
+        field(&mut out, "columns", &["t", "x", "y", "z", "qx", "qy", "qz", "qw", "kind", "cut"]);
+        out.push_str("  \"cuts\": [");
+        for (i, c) in program.cuts.iter().enumerate() {
+            out.push_str(if i == 0 { "\n    " } else { ",\n    " });
+            out.push_str(&serde_json::to_string(c).expect("plain data serialises"));
+        }
+        out.push_str(if program.cuts.is_empty() { "],\n" } else { "\n  ],\n" });
+        out.push_str("  \"samples\": [");
+        for (i, s) in traj.samples.iter().enumerate() {
+            out.push_str(if i == 0 { "\n    " } else { ",\n    " });
+            out.push_str(&sample_row(s).to_string());
+        }
+        out.push_str(if traj.samples.is_empty() { "]\n" } else { "\n  ]\n" });
+        out.push_str("}\n");
+        out
+    }
+
+    fn parse(&self, text: &str) -> Result<Parsed, ParseError> {
+        #[derive(Deserialize)]
+        struct Doc {
+            format: String,
+            version: u32,
+            period: f64,
+            tool: ToolDto,
+            library: String,
+            source: String,
+            home: PoseDto,
+            cuts: Vec<CutMeta>,
+            samples: Vec<Vec<Value>>,
+        }
+        let doc: Doc = serde_json::from_str(text)
+            .map_err(|e| ParseError::new(e.line(), format!("invalid trajectory json: {e}")))?;
+        if doc.format != FORMAT_NAME || doc.version != VERSION {
+            return Err(ParseError::new(
+                0,
+                format!("expected `{FORMAT_NAME}` version {VERSION}, found `{}` version {}", doc.format, doc.version),
+            ));
+        }
+        let samples = doc
+            .samples
+            .iter()
+            .enumerate()
+            .map(|(i, row)| parse_row(row).map_err(|m| ParseError::new(0, format!("sample {i}: {m}"))))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Parsed {
+            period: Some(doc.period),
+            meta: Some(Meta {
+                tool: ToolInfo {
+                    name: doc.tool.name,
+                    flange_to_tcp: doc.tool.flange_to_tcp.pose(),
+                },
+                library: doc.library,
+                source: doc.source,
+            }),
+            home: Some(doc.home.pose()),
+            samples,
+            cuts: doc.cuts,
+        })
+    }
+}
+
+fn parse_row(row: &[Value]) -> Result<Sample, String> {
+    if row.len() != 10 {
+        return Err(format!("expected 10 values, found {}", row.len()));
+    }
+    let mut v = [0.0; 8];
+    for (k, slot) in v.iter_mut().enumerate() {
+        *slot = row[k].as_f64().ok_or_else(|| format!("value {k} is not a number"))?;
+    }
+    let kind = row[8]
+        .as_str()
+        .and_then(SegmentKind::from_name)
+        .ok_or_else(|| format!("unknown segment kind {}", row[8]))?;
+    let cut = match &row[9] {
+        Value::Null => None,
+        c => Some(c.as_u64().ok_or_else(|| format!("cut index is not a number: {c}"))? as usize),
+    };
+    Ok(Sample {
+        t: v[0],
+        pose: pose_from(&[v[1], v[2], v[3], v[4], v[5], v[6], v[7]]),
+        kind,
+        cut,
+    })
+}

@@ -1,0 +1,96 @@
+//! The facts an output carries besides its samples: tool and mounting, skill library,
+//! source file, and per-cut metadata (with the adapted distribution for controllers that
+//! evaluate the ProMP online, the study's alternative to streaming poses).
+
+use crate::drawing::Tool;
+use crate::motion::Pose;
+use nalgebra::{UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// The tool as an output names it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ToolInfo {
+    /// The tool's name from the header.
+    pub name: String,
+    /// The flange-to-TCP transform (Franka's `F_T_EE`): TCP position and orientation in the
+    /// flange frame.
+    pub flange_to_tcp: Pose,
+}
+
+impl ToolInfo {
+    /// The transform of a program's `tool`: translation `tcp_offset`, rotation `tcp_pitch`
+    /// about the flange x-axis (the blade's across direction; same model as the
+    /// demonstration generator's fixture).
+    pub fn from_tool(tool: &Tool) -> Self {
+        ToolInfo {
+            name: tool.name.clone(),
+            flange_to_tcp: Pose::new(
+                Vector3::from(tool.tcp_offset),
+                UnitQuaternion::from_axis_angle(&Vector3::x_axis(), tool.tcp_pitch),
+            ),
+        }
+    }
+
+    /// The transform as the 16 values of a 4x4 matrix in column-major order, the layout
+    /// libfranka's `F_T_EE` / `setEE` take.
+    pub fn f_t_ee_column_major(&self) -> [f64; 16] {
+        let m = nalgebra::Isometry3::from_parts(
+            self.flange_to_tcp.position.into(),
+            self.flange_to_tcp.orientation,
+        )
+        .to_homogeneous();
+        let mut out = [0.0; 16];
+        out.copy_from_slice(m.as_slice());
+        out
+    }
+}
+
+/// Header facts of an output.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Meta {
+    /// The tool and its mounting.
+    pub tool: ToolInfo,
+    /// The skill library used (`default` or its path).
+    pub library: String,
+    /// The source file compiled.
+    pub source: String,
+}
+
+/// The adapted (conditioned) distribution of one cut, for evaluating the ProMP online.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CutDistribution {
+    /// What the state vector is (e.g. "position + quaternion log in the cut's local
+    /// frame"), so a reader knows how to turn it into poses.
+    pub state: String,
+    /// Degrees of freedom D.
+    pub dofs: usize,
+    /// Basis functions per DoF L.
+    pub basis_count: usize,
+    /// Common width h of the Gaussian basis (in phase², as in `exp(-(z-c)²/(2h))`).
+    pub basis_width: f64,
+    /// Basis centres in phase.
+    pub basis_centres: Vec<f64>,
+    /// Conditioned mean weights, `[w_1 … w_D]`, length D·L.
+    pub mean: Vec<f64>,
+    /// Conditioned covariance, row-major, (D·L)².
+    pub covariance: Vec<f64>,
+    /// Knots `[phase, program time (s)]` of the piecewise-linear phase-to-time mapping.
+    pub phase_to_time: Vec<[f64; 2]>,
+    /// The cut's local frame in the robot base frame: origin and `[qx, qy, qz, qw]`.
+    pub frame_origin: [f64; 3],
+    /// Orientation of the local frame, `[qx, qy, qz, qw]`.
+    pub frame_orientation: [f64; 4],
+}
+
+/// Per-cut metadata of the `.json` output.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CutMeta {
+    /// Index of the cut (program order).
+    pub index: usize,
+    /// Free-form facts the compile fills (source line, skill, posterior, …); written as is.
+    #[serde(default)]
+    pub info: serde_json::Value,
+    /// The adapted distribution, when the compile provides it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distribution: Option<CutDistribution>,
+}

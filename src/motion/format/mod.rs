@@ -1,0 +1,240 @@
+//! Output formats: one small trait, one module per dialect, each with a parser.
+//!
+//! Every format writes the same samples (time, TCP position, quaternion, segment kind, cut
+//! index) with fixed decimals, so the same trajectory always gives the same bytes:
+//! times and positions to 6 decimals (µs, µm), quaternion components to 9. Each format
+//! also reads its own output back ([`TrajectoryFormat::parse`]), which is how the tests
+//! check what was written. See `docs/formats.md` for every column and header field.
+
+pub mod csv;
+pub mod json;
+mod meta;
+pub mod traj;
+
+pub use meta::{CutDistribution, CutMeta, Meta, ToolInfo};
+
+use super::{Pose, Sample, Trajectory};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Decimals of times and positions.
+pub const DECIMALS_LINEAR: u32 = 6;
+/// Decimals of quaternion components.
+pub const DECIMALS_QUAT: u32 = 9;
+
+/// What a format writes: the trajectory, the header facts and the per-cut metadata.
+#[derive(Debug, Clone, Copy)]
+pub struct Program<'a> {
+    /// The samples and period.
+    pub trajectory: &'a Trajectory,
+    /// Tool, library, source.
+    pub meta: &'a Meta,
+    /// Per-cut metadata (only `.json` writes it).
+    pub cuts: &'a [CutMeta],
+}
+
+/// What a parser reads back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parsed {
+    /// The declared sample period (s); `None` for formats without a header (`.csv`).
+    pub period: Option<f64>,
+    /// The header facts, where the format has them.
+    pub meta: Option<Meta>,
+    /// The home pose, where the format declares it.
+    pub home: Option<Pose>,
+    /// The samples.
+    pub samples: Vec<Sample>,
+    /// Per-cut metadata (`.json` only).
+    pub cuts: Vec<CutMeta>,
+}
+
+impl Parsed {
+    /// The samples as a [`Trajectory`] (for running the checks on a file): the declared
+    /// period, or the first sample interval when none is declared; home the declared one
+    /// or the first sample's pose; no segments.
+    pub fn to_trajectory(&self) -> Trajectory {
+        let period = self.period.unwrap_or_else(|| match self.samples.as_slice() {
+            [a, b, ..] => b.t - a.t,
+            _ => f64::NAN,
+        });
+        let home = self
+            .home
+            .or_else(|| self.samples.first().map(|s| s.pose))
+            .unwrap_or_else(|| Pose::new(nalgebra::Vector3::zeros(), Default::default()));
+        Trajectory {
+            period,
+            samples: self.samples.clone(),
+            home,
+            segments: Vec::new(),
+        }
+    }
+}
+
+/// A file that does not parse: where and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("line {line}: {message}")]
+pub struct ParseError {
+    /// 1-based line number (0 when the file as a whole is wrong).
+    pub line: usize,
+    /// What is wrong (lowercase, no full stop).
+    pub message: String,
+}
+
+impl ParseError {
+    /// An error at `line`.
+    pub fn new(line: usize, message: impl Into<String>) -> Self {
+        ParseError {
+            line,
+            message: message.into(),
+        }
+    }
+}
+
+/// One output dialect.
+pub trait TrajectoryFormat {
+    /// The format's name as `--format` takes it.
+    fn name(&self) -> &'static str;
+    /// The file extension, without the dot.
+    fn extension(&self) -> &'static str;
+    /// The file's text.
+    fn write(&self, program: &Program) -> String;
+    /// Reads a file this format wrote.
+    fn parse(&self, text: &str) -> Result<Parsed, ParseError>;
+}
+
+/// The formats carvec writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// `.traj`: TUM-style text with a `#` header.
+    Traj,
+    /// `.json`: samples plus per-cut metadata and distributions.
+    Json,
+    /// `.csv`: a header row and one row per sample.
+    Csv,
+}
+
+impl Format {
+    /// Every format.
+    pub const ALL: [Format; 3] = [Format::Traj, Format::Json, Format::Csv];
+
+    /// The format for a file name's extension (case-insensitive), if any.
+    pub fn from_extension(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        Format::ALL.into_iter().find(|f| f.dialect().extension() == ext)
+    }
+
+    /// The format with this name (`traj`, `json`, `csv`).
+    pub fn from_name(name: &str) -> Option<Format> {
+        Format::ALL.into_iter().find(|f| f.dialect().name() == name)
+    }
+
+    /// The dialect that writes and parses this format.
+    pub fn dialect(self) -> &'static dyn TrajectoryFormat {
+        match self {
+            Format::Traj => &traj::Traj,
+            Format::Json => &json::Json,
+            Format::Csv => &csv::Csv,
+        }
+    }
+
+    /// Writes `program` to `path` atomically (nothing is left behind on failure).
+    pub fn write_file(self, path: &Path, program: &Program) -> std::io::Result<()> {
+        crate::cli::output::write_atomic(path, self.dialect().write(program).as_bytes())
+    }
+}
+
+/// Appends `x` with exactly `decimals` decimals; never prints `-0`; `NaN`, `inf`, `-inf`
+/// for non-finite values. Fast path by integer arithmetic (the output of a long program is
+/// millions of numbers).
+pub fn push_fixed(out: &mut String, x: f64, decimals: u32) {
+    let scale = 10f64.powi(decimals as i32);
+    let scaled = (x * scale).round();
+    if !scaled.is_finite() || scaled.abs() >= 9.0e15 {
+        if x.is_nan() {
+            out.push_str("NaN");
+        } else if x.is_infinite() {
+            out.push_str(if x > 0.0 { "inf" } else { "-inf" });
+        } else {
+            let _ = write!(out, "{:.*}", decimals as usize, x);
+        }
+        return;
+    }
+    let n = scaled as i64;
+    if n < 0 {
+        out.push('-');
+    }
+    let n = n.unsigned_abs();
+    let unit = 10u64.pow(decimals);
+    let _ = write!(out, "{}", n / unit);
+    if decimals > 0 {
+        out.push('.');
+        let frac = n % unit;
+        let digits = frac.to_string();
+        for _ in digits.len()..decimals as usize {
+            out.push('0');
+        }
+        out.push_str(&digits);
+    }
+}
+
+/// `x` with `decimals` decimals, as [`push_fixed`] writes it.
+pub fn fixed(x: f64, decimals: u32) -> String {
+    let mut s = String::new();
+    push_fixed(&mut s, x, decimals);
+    s
+}
+
+/// The quaternion's components in the order written: x, y, z, w.
+pub fn xyzw(pose: &Pose) -> [f64; 4] {
+    let c = pose.orientation.quaternion().coords;
+    [c.x, c.y, c.z, c.w]
+}
+
+/// Parses a number field, naming it in the error.
+pub(crate) fn number(field: &str, name: &str, line: usize) -> Result<f64, ParseError> {
+    field
+        .trim()
+        .parse::<f64>()
+        .map_err(|_| ParseError::new(line, format!("`{name}` is not a number: `{field}`")))
+}
+
+/// Builds a pose from x y z qx qy qz qw as read (the quaternion is kept as written, not
+/// normalised, so the checks see what the file says).
+pub(crate) fn pose_from(v: &[f64; 7]) -> Pose {
+    let q = nalgebra::Quaternion::new(v[6], v[3], v[4], v[5]);
+    Pose::new(
+        nalgebra::Vector3::new(v[0], v[1], v[2]),
+        nalgebra::UnitQuaternion::new_unchecked(q),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed_decimals() {
+        assert_eq!(fixed(0.0, 3), "0.000");
+        assert_eq!(fixed(-0.0, 3), "0.000");
+        assert_eq!(fixed(-0.0004, 3), "0.000");
+        assert_eq!(fixed(-0.0006, 3), "-0.001");
+        assert_eq!(fixed(1.25, 1), "1.3");
+        assert_eq!(fixed(-12.5e-6, 6), "-0.000013");
+        assert_eq!(fixed(123.456789, 6), "123.456789");
+        assert_eq!(fixed(7.0, 0), "7");
+        assert_eq!(fixed(f64::NAN, 6), "NaN");
+        assert_eq!(fixed(f64::NEG_INFINITY, 6), "-inf");
+        assert_eq!(fixed(1e300, 2).len(), 304);
+    }
+
+    #[test]
+    fn formats_by_extension_and_name() {
+        assert_eq!(Format::from_extension(Path::new("a/rope.TRAJ")), Some(Format::Traj));
+        assert_eq!(Format::from_extension(Path::new("rope.json")), Some(Format::Json));
+        assert_eq!(Format::from_extension(Path::new("rope.csv")), Some(Format::Csv));
+        assert_eq!(Format::from_extension(Path::new("rope.gcode")), None);
+        assert_eq!(Format::from_extension(Path::new("rope")), None);
+        assert_eq!(Format::from_name("json"), Some(Format::Json));
+        assert_eq!(Format::from_name("tum"), None);
+    }
+}

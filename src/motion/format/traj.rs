@@ -1,0 +1,234 @@
+//! `.traj`: the documented text format robot cells stream from.
+//!
+//! A `#` header of `key: value` lines (format and version first), then one line per
+//! sample: `t x y z qx qy qz qw kind cut`, space-separated. The first eight columns are a
+//! TUM pose file's (time, position, quaternion x y z w); `kind` is a segment name and `cut`
+//! the cut index or `-`. TUM readers that take the first eight fields read it as is;
+//! strict ones (evo) read `cut -d' ' -f1-8 file.traj`. See `docs/formats.md`.
+
+use super::{
+    fixed, number, pose_from, push_fixed, xyzw, Meta, ParseError, Parsed, Program, ToolInfo,
+    TrajectoryFormat, DECIMALS_LINEAR, DECIMALS_QUAT,
+};
+use crate::motion::{Pose, Sample, SegmentKind};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+/// The first header line, with the format version.
+pub const MAGIC: &str = "# carvec-traj 1";
+
+/// The `.traj` dialect.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Traj;
+
+/// Header values are single lines: backslashes and line breaks escaped.
+fn escape(s: &str) -> String {
+    s.replace('\\', "\\\\")
+        .replace('\n', "\\n")
+        .replace('\r', "\\r")
+}
+
+fn unescape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut chars = s.chars();
+    while let Some(c) = chars.next() {
+        if c == '\\' {
+            match chars.next() {
+                Some('n') => out.push('\n'),
+                Some('r') => out.push('\r'),
+                Some(o) => out.push(o),
+                None => out.push('\\'),
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+fn pose_fields(out: &mut String, p: &Pose) {
+    for (i, v) in p.position.iter().enumerate() {
+        if i > 0 {
+            out.push(' ');
+        }
+        push_fixed(out, *v, DECIMALS_LINEAR);
+    }
+    for v in xyzw(p) {
+        out.push(' ');
+        push_fixed(out, v, DECIMALS_QUAT);
+    }
+}
+
+fn pose_text(p: &Pose) -> String {
+    let mut s = String::new();
+    pose_fields(&mut s, p);
+    s
+}
+
+/// Appends one sample line (without the newline).
+pub fn push_sample(out: &mut String, s: &Sample) {
+    push_fixed(out, s.t, DECIMALS_LINEAR);
+    out.push(' ');
+    pose_fields(out, &s.pose);
+    out.push(' ');
+    out.push_str(s.kind.name());
+    out.push(' ');
+    match s.cut {
+        Some(c) => {
+            let _ = write!(out, "{c}");
+        }
+        None => out.push('-'),
+    }
+}
+
+impl TrajectoryFormat for Traj {
+    fn name(&self) -> &'static str {
+        "traj"
+    }
+
+    fn extension(&self) -> &'static str {
+        "traj"
+    }
+
+    fn write(&self, program: &Program) -> String {
+        let traj = program.trajectory;
+        let meta = program.meta;
+        let mut out = String::with_capacity(120 * traj.samples.len() + 1024);
+        let f_t_ee: Vec<String> = meta
+            .tool
+            .f_t_ee_column_major()
+            .iter()
+            .map(|v| fixed(*v, DECIMALS_QUAT))
+            .collect();
+        let cuts = {
+            let mut seen: Vec<usize> = traj.samples.iter().filter_map(|s| s.cut).collect();
+            seen.sort_unstable();
+            seen.dedup();
+            seen.len()
+        };
+        let lines = [
+            MAGIC.to_string(),
+            "# units: m s".to_string(),
+            "# frame: robot base, TCP poses (tool z along the shaft toward the edge, x across the blade)".to_string(),
+            "# quaternion: qx qy qz qw (Hamilton, unit, shortest path between samples)".to_string(),
+            format!("# period: {} s", fixed(traj.period, 9)),
+            format!("# samples: {}", traj.samples.len()),
+            format!("# duration: {} s", fixed(traj.duration(), DECIMALS_LINEAR)),
+            format!("# cuts: {cuts}"),
+            format!("# tool: {}", escape(&meta.tool.name)),
+            format!("# flange_to_tcp: {}", pose_text(&meta.tool.flange_to_tcp)),
+            format!("# f_t_ee: {}", f_t_ee.join(" ")),
+            format!("# home: {}", pose_text(&traj.home)),
+            format!("# library: {}", escape(&meta.library)),
+            format!("# source: {}", escape(&meta.source)),
+            format!("# generator: carvec {}", env!("CARGO_PKG_VERSION")),
+            "# columns: t x y z qx qy qz qw kind cut".to_string(),
+        ];
+        for l in lines {
+            out.push_str(&l);
+            out.push('\n');
+        }
+        for s in &traj.samples {
+            push_sample(&mut out, s);
+            out.push('\n');
+        }
+        out
+    }
+
+    fn parse(&self, text: &str) -> Result<Parsed, ParseError> {
+        let mut header: BTreeMap<String, (usize, String)> = BTreeMap::new();
+        let mut samples = Vec::new();
+        for (i, line) in text.lines().enumerate() {
+            let n = i + 1;
+            if n == 1 {
+                if line.trim_end() != MAGIC {
+                    return Err(ParseError::new(1, format!("expected `{MAGIC}`, found `{line}`")));
+                }
+                continue;
+            }
+            if let Some(rest) = line.strip_prefix('#') {
+                if let Some((k, v)) = rest.split_once(':') {
+                    header.insert(k.trim().to_string(), (n, unescape(v.trim())));
+                }
+                continue;
+            }
+            if line.trim().is_empty() {
+                continue;
+            }
+            samples.push(parse_sample(line, n)?);
+        }
+        let get = |k: &str| {
+            header
+                .get(k)
+                .ok_or_else(|| ParseError::new(0, format!("missing header field `{k}`")))
+        };
+        let (pl, period) = get("period")?;
+        let period = number(period.trim_end_matches('s'), "period", *pl)?;
+        let (sl, count) = get("samples")?;
+        if count.parse::<usize>().ok() != Some(samples.len()) {
+            return Err(ParseError::new(
+                *sl,
+                format!("header says `{count}` samples, the file has {}", samples.len()),
+            ));
+        }
+        let (hl, home) = get("home")?;
+        let home = parse_pose(home, "home", *hl)?;
+        let (fl, flange) = get("flange_to_tcp")?;
+        let meta = Meta {
+            tool: ToolInfo {
+                name: get("tool")?.1.clone(),
+                flange_to_tcp: parse_pose(flange, "flange_to_tcp", *fl)?,
+            },
+            library: get("library")?.1.clone(),
+            source: get("source")?.1.clone(),
+        };
+        Ok(Parsed {
+            period: Some(period),
+            meta: Some(meta),
+            home: Some(home),
+            samples,
+            cuts: Vec::new(),
+        })
+    }
+}
+
+fn parse_pose(text: &str, name: &str, line: usize) -> Result<Pose, ParseError> {
+    let fields: Vec<&str> = text.split_whitespace().collect();
+    if fields.len() != 7 {
+        return Err(ParseError::new(line, format!("`{name}` needs 7 numbers, found {}", fields.len())));
+    }
+    let mut v = [0.0; 7];
+    for (slot, f) in v.iter_mut().zip(&fields) {
+        *slot = number(f, name, line)?;
+    }
+    Ok(pose_from(&v))
+}
+
+/// Parses one sample line: `t x y z qx qy qz qw kind cut`.
+pub fn parse_sample(line: &str, n: usize) -> Result<Sample, ParseError> {
+    const NAMES: [&str; 8] = ["t", "x", "y", "z", "qx", "qy", "qz", "qw"];
+    let fields: Vec<&str> = line.split_whitespace().collect();
+    if fields.len() != 10 {
+        return Err(ParseError::new(n, format!("expected 10 columns, found {}", fields.len())));
+    }
+    let mut v = [0.0; 8];
+    for (k, slot) in v.iter_mut().enumerate() {
+        *slot = number(fields[k], NAMES[k], n)?;
+    }
+    let kind = SegmentKind::from_name(fields[8])
+        .ok_or_else(|| ParseError::new(n, format!("unknown segment kind `{}`", fields[8])))?;
+    let cut = match fields[9] {
+        "-" => None,
+        c => Some(
+            c.parse::<usize>()
+                .map_err(|_| ParseError::new(n, format!("cut index is not a number: `{c}`")))?,
+        ),
+    };
+    let pose = pose_from(&[v[1], v[2], v[3], v[4], v[5], v[6], v[7]]);
+    Ok(Sample {
+        t: v[0],
+        pose,
+        kind,
+        cut,
+    })
+}
