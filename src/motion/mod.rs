@@ -241,6 +241,14 @@ pub enum MotionError {
         /// What is wrong (lowercase, no full stop).
         reason: String,
     },
+    /// The program would need more samples than [`travel::MAX_SAMPLES`].
+    #[error("the program lasts {duration:.1} s and would need {samples} samples, more than the {max} allowed", max = travel::MAX_SAMPLES)]
+    TooManySamples {
+        /// Samples needed.
+        samples: f64,
+        /// Duration of the program (s).
+        duration: f64,
+    },
     /// A motion setting is out of range.
     #[error("invalid motion setting `{name}`: {reason}")]
     BadSetting {

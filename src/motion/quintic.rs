@@ -134,26 +134,53 @@ pub fn is_still(a: &End, b: &End) -> bool {
         && b.a.norm() < tiny
 }
 
-/// The least duration (from a geometric search, 10% steps) for which the span from `a` to
-/// `b` keeps within `bounds` (each bound raised to the end conditions' own magnitudes, so a
-/// cut that ends faster than travel may still be left smoothly). Returns at least `min`.
-pub fn least_duration(a: &End, b: &End, bounds: Bounds, min: f64) -> f64 {
+/// The least duration (geometric search in 10% steps, at most 80 steps) for which the
+/// span from `a` to `b` keeps within `bounds`, each bound raised to the end conditions' own
+/// magnitudes (so a cut that ends faster than travel may still be left smoothly); at least
+/// `min`. `None` when no duration in the search works: matching a large end acceleration
+/// can make every duration too fast (the acceleration term's speed grows with the
+/// duration); the caller then drops the acceleration terms, which always succeeds.
+pub fn least_duration(a: &End, b: &End, bounds: Bounds, min: f64) -> Option<f64> {
     let bounds = Bounds {
         speed: bounds.speed.max(a.v.norm()).max(b.v.norm()),
         accel: bounds.accel.max(a.a.norm()).max(b.a.norm()),
     };
-    let mut t = rest_to_rest_duration((b.p - a.p).norm(), bounds).max(min);
-    if a.v == Vector3::zeros() && b.v == Vector3::zeros() && a.a == b.a && a.a == Vector3::zeros() {
-        return t;
+    let len = (b.p - a.p).norm();
+    let mut t = rest_to_rest_duration(len, bounds).max(min);
+    let zero = Vector3::zeros();
+    if a.v == zero && b.v == zero && a.a == zero && b.a == zero {
+        return Some(t);
     }
-    for _ in 0..200 {
+    // Stopping from the end speeds takes about v / a.
+    t = t.max(a.v.norm().max(b.v.norm()) / bounds.accel);
+    for _ in 0..80 {
         let (v, acc) = Quintic::new(a, b, t).peaks();
         if v <= bounds.speed * (1.0 + 1e-9) && acc <= bounds.accel * (1.0 + 1e-9) {
-            return t;
+            return Some(t);
         }
         t *= 1.1;
     }
-    t
+    None
+}
+
+/// The ends and least duration of a span from `a` to `b`: with the acceleration terms if
+/// a duration keeps within `bounds`, else without them (velocity still matched). If even
+/// that fails (it should not), the longest duration searched.
+pub fn fit(a: &End, b: &End, bounds: Bounds, min: f64) -> (End, End, f64) {
+    if let Some(t) = least_duration(a, b, bounds, min) {
+        return (*a, *b, t);
+    }
+    let zero = Vector3::zeros();
+    let (a2, b2) = (End { a: zero, ..*a }, End { a: zero, ..*b });
+    let t = least_duration(&a2, &b2, bounds, min).unwrap_or_else(|| {
+        let bounds = Bounds {
+            speed: bounds.speed.max(a.v.norm()).max(b.v.norm()),
+            accel: bounds.accel,
+        };
+        let base = rest_to_rest_duration((b.p - a.p).norm(), bounds).max(min);
+        base.max(a.v.norm().max(b.v.norm()) / bounds.accel) * 1.1f64.powi(80)
+    });
+    (a2, b2, t)
 }
 
 #[cfg(test)]
@@ -213,7 +240,7 @@ mod tests {
         };
         let b = End::rest(v(0.0, 0.0, 0.012));
         let bounds = Bounds { speed: 0.06, accel: 0.5 };
-        let t = least_duration(&a, &b, bounds, 0.0);
+        let t = least_duration(&a, &b, bounds, 0.0).unwrap();
         let (pv, pa) = Quintic::new(&a, &b, t).peaks();
         assert!(pv <= 0.06 * (1.0 + 1e-9) && pa <= 0.5 * (1.0 + 1e-9), "{pv} {pa}");
         // The search steps from the rest-to-rest duration; when it stepped, one step
@@ -222,11 +249,29 @@ mod tests {
             v: v(0.0, 0.0, -0.05),
             ..a
         };
-        let t = least_duration(&fast, &b, bounds, 0.0);
-        assert!(t > rest_to_rest_duration(0.012, bounds) * 1.05);
+        let t = least_duration(&fast, &b, bounds, 0.0).unwrap();
+        assert!(t > (0.05 / 0.5f64).max(rest_to_rest_duration(0.012, bounds)) * 1.05);
         let (pv, pa) = Quintic::new(&fast, &b, t).peaks();
         assert!(pv <= 0.06 * (1.0 + 1e-9) && pa <= 0.5 * (1.0 + 1e-9), "{pv} {pa}");
         let (pv, pa) = Quintic::new(&fast, &b, t / 1.1).peaks();
         assert!(pv > 0.06 || pa > 0.5, "{pv} {pa}");
+    }
+
+    #[test]
+    fn large_end_acceleration_falls_back_to_velocity_only() {
+        // A standing start into a cut that moves and accelerates: no duration keeps the
+        // speed bound with the acceleration matched, so `fit` drops it.
+        let a = End::rest(v(0.0, 0.0, 0.0));
+        let b = End {
+            p: v(0.0, 0.0, 0.0),
+            v: v(0.015, 0.0, -0.138),
+            a: v(0.0, 0.0, 0.514),
+        };
+        let bounds = Bounds { speed: 0.06, accel: 0.5 };
+        assert_eq!(least_duration(&a, &b, bounds, 0.01), None);
+        let (a2, b2, t) = fit(&a, &b, bounds, 0.01);
+        assert_eq!((a2.a, b2.a, b2.v), (Vector3::zeros(), Vector3::zeros(), b.v));
+        let (pv, pa) = Quintic::new(&a2, &b2, t).peaks();
+        assert!(pv <= 0.138_82 && pa <= 0.514 * (1.0 + 1e-9), "{pv} {pa}");
     }
 }

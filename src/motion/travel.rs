@@ -24,13 +24,16 @@
 //! orientation, so the program ends in the pose it started in.
 
 use super::interp::CutInterp;
-use super::quintic::{least_duration, rest_to_rest_duration, Bounds, End, Quintic};
+use super::quintic::{fit, is_still, rest_to_rest_duration, Bounds, End, Quintic};
 use super::{slerp, CutPath, MotionError, Pose, Sample, Segment, SegmentKind, Trajectory};
 use crate::drawing::Settings;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// Default output sample period (s): 100 Hz, a reference the controller interpolates.
 pub const DEFAULT_PERIOD: f64 = 0.01;
+/// Most samples a trajectory may have (about 5.8 days at 100 Hz): a guard against a
+/// program or a `--rate` that would exhaust memory.
+pub const MAX_SAMPLES: usize = 50_000_000;
 /// Default travel acceleration (m/s²).
 pub const DEFAULT_TRAVEL_ACCEL: f64 = 0.5;
 /// Default angular speed of travel moves (rad/s).
@@ -212,6 +215,13 @@ pub fn build(cuts: &[CutPath], config: &MotionConfig) -> Result<Trajectory, Moti
     let from = end_state(interps.last().expect("cuts is not empty"));
     let up = above(&from.pos.p, floor);
     chain(config, &mut pieces, &mut t, &from, up, home_pos, &home, SegmentKind::Home, None);
+    let count = (t / config.period).round();
+    if !(count < MAX_SAMPLES as f64) {
+        return Err(MotionError::TooManySamples {
+            samples: count,
+            duration: t,
+        });
+    }
     Ok(sample(&pieces, t, config.period, Pose::new(home_pos, q_home)))
 }
 
@@ -243,22 +253,24 @@ fn chain<'a>(
     kind: SegmentKind,
     cut: Option<usize>,
 ) {
-    let min = 0.0;
+    // Spans that must move (to match a cut's velocity) last at least one sample period.
+    let min = config.period;
     let zero = End::rest(Vector3::zeros());
     let pos_b = config.pos_bounds();
     let rot_b = config.rot_bounds();
     let w_from = End { v: from.w, ..zero };
     let w_to = End { v: to.w, ..zero };
-    let lift_t = least_duration(&from.pos, &End::rest(a), pos_b, min)
-        .max(least_duration(&w_from, &zero, rot_b, min));
+    let (lift_a, lift_b, lift_p) = fit(&from.pos, &End::rest(a), pos_b, min);
+    let (_, _, lift_r) = fit(&w_from, &zero, rot_b, min);
     let angle = rotation_angle(&from.q, &to.q);
     let move_t = rest_to_rest_duration((b - a).norm(), pos_b)
         .max(rest_to_rest_duration(angle, rot_b));
-    let down_t = least_duration(&End::rest(b), &to.pos, pos_b, min)
-        .max(least_duration(&zero, &w_to, rot_b, min));
-    let lift_still = super::quintic::is_still(&from.pos, &End::rest(a)) && from.w == Vector3::zeros();
+    let (down_a, down_b, down_p) = fit(&End::rest(b), &to.pos, pos_b, min);
+    let (_, _, down_r) = fit(&zero, &w_to, rot_b, min);
+    let (lift_t, down_t) = (lift_p.max(lift_r), down_p.max(down_r));
+    let lift_still = is_still(&from.pos, &End::rest(a)) && from.w == Vector3::zeros();
     let move_still = (b - a).norm() < 1e-12 && angle < 1e-12;
-    let down_still = super::quintic::is_still(&End::rest(b), &to.pos) && to.w == Vector3::zeros();
+    let down_still = is_still(&End::rest(b), &to.pos) && to.w == Vector3::zeros();
     let mut spans = Vec::with_capacity(3);
     if !lift_still {
         spans.push(0);
@@ -282,7 +294,7 @@ fn chain<'a>(
         let d = durations[i];
         let (pos, turn) = match i {
             0 => (
-                safe_quintic(&from.pos, &End::rest(a), d, floor),
+                safe_quintic(&lift_a, &lift_b, d, floor),
                 Turn::Blend(from.q, Quintic::new(&w_from, &zero, d)),
             ),
             1 => (
@@ -290,7 +302,7 @@ fn chain<'a>(
                 Turn::Slerp(from.q, to.q),
             ),
             _ => (
-                safe_quintic(&End::rest(b), &to.pos, d, floor),
+                safe_quintic(&down_a, &down_b, d, floor),
                 Turn::Blend(to.q, Quintic::new(&zero, &w_to, d)),
             ),
         };
