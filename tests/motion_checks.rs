@@ -3,7 +3,9 @@
 
 mod motion_common;
 
-use carvec::motion::{check, Issue, IssueKind, Location, Pose, Sample, SegmentKind, Thresholds, Trajectory};
+use carvec::motion::{
+    check, Issue, IssueKind, Location, Pose, Sample, SegmentKind, Thresholds, Trajectory,
+};
 use motion_common::{settings, SURFACE_Z};
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -41,7 +43,10 @@ fn good() -> Trajectory {
     Trajectory {
         period: P,
         samples,
-        home: Pose::new(Vector3::new(0.4, 0.0, SURFACE_Z + 0.02), UnitQuaternion::identity()),
+        home: Pose::new(
+            Vector3::new(0.4, 0.0, SURFACE_Z + 0.02),
+            UnitQuaternion::identity(),
+        ),
         segments: Vec::new(),
     }
 }
@@ -89,7 +94,13 @@ fn non_unit_quaternion() {
     t.samples[170].pose.orientation = UnitQuaternion::new_unchecked(q);
     let i = issues(&t);
     assert_eq!(kinds(&i), vec![IssueKind::NonUnitQuaternion]);
-    assert_eq!(i[0].location, Location::Travel { from: Some(0), to: Some(1) });
+    assert_eq!(
+        i[0].location,
+        Location::Travel {
+            from: Some(0),
+            to: Some(1)
+        }
+    );
     assert!((i[0].value - 1.01).abs() < 1e-9);
 }
 
@@ -124,7 +135,11 @@ fn orientation_jump() {
     let i = issues(&t);
     let jump = find(&i, IssueKind::OrientationJump);
     assert_eq!(jump.location, Location::HomeReturn { from: Some(1) });
-    assert!((jump.value.to_degrees() - 10.0).abs() < 0.1, "{}", jump.value.to_degrees());
+    assert!(
+        (jump.value.to_degrees() - 10.0).abs() < 0.1,
+        "{}",
+        jump.value.to_degrees()
+    );
 }
 
 #[test]
@@ -137,7 +152,11 @@ fn speed() {
     let fast = find(&i, IssueKind::Speed);
     assert_eq!(fast.limit, 3.0);
     // One issue per place, the worst (1.875 * 10 m / 3 s) in the travel at mid-time.
-    let worst = i.iter().filter(|x| x.kind == IssueKind::Speed).map(|x| x.value).fold(0.0, f64::max);
+    let worst = i
+        .iter()
+        .filter(|x| x.kind == IssueKind::Speed)
+        .map(|x| x.value)
+        .fold(0.0, f64::max);
     assert!(worst > 6.2 && worst < 6.3, "{worst}");
     assert!(!kinds(&i).contains(&IssueKind::Acceleration));
 }
@@ -164,7 +183,13 @@ fn angular_speed() {
     }
     let i = issues(&t);
     let w = find(&i, IssueKind::AngularSpeed);
-    assert_eq!(w.location, Location::Travel { from: Some(0), to: Some(1) });
+    assert_eq!(
+        w.location,
+        Location::Travel {
+            from: Some(0),
+            to: Some(1)
+        }
+    );
     assert!(w.value > 3.0 && w.value < 3.4, "{}", w.value);
     assert!(!kinds(&i).contains(&IssueKind::OrientationJump));
 }
@@ -188,9 +213,17 @@ fn not_at_rest() {
         s.pose.position.x = 0.4 + 0.01 * s.t;
     }
     let i = issues(&t);
-    assert_eq!(i.iter().map(|x| x.kind).collect::<Vec<_>>(), vec![IssueKind::NotAtRest; 2]);
+    assert_eq!(
+        i.iter().map(|x| x.kind).collect::<Vec<_>>(),
+        vec![IssueKind::NotAtRest; 2]
+    );
     assert_eq!((i[0].first_sample, i[1].first_sample), (0, N));
-    assert!(i[0].message().starts_with("the program starts moving at 10.0 mm/s"), "{}", i[0].message());
+    assert!(
+        i[0].message()
+            .starts_with("the program starts moving at 10.0 mm/s"),
+        "{}",
+        i[0].message()
+    );
     assert!(i[1].message().starts_with("the program ends moving"));
 }
 
@@ -201,18 +234,37 @@ fn travel_through_board_and_too_deep() {
         s.pose.position.z = SURFACE_Z - 0.008;
     }
     let i = issues(&t);
-    assert_eq!(kinds(&i), vec![IssueKind::TravelThroughBoard, IssueKind::TooDeep, IssueKind::TravelThroughBoard, IssueKind::TooDeep, IssueKind::TravelThroughBoard]);
-    let board: Vec<Location> = i.iter().filter(|x| x.kind == IssueKind::TravelThroughBoard).map(|x| x.location).collect();
+    assert_eq!(
+        kinds(&i),
+        vec![
+            IssueKind::TravelThroughBoard,
+            IssueKind::TooDeep,
+            IssueKind::TravelThroughBoard,
+            IssueKind::TooDeep,
+            IssueKind::TravelThroughBoard
+        ]
+    );
+    let board: Vec<Location> = i
+        .iter()
+        .filter(|x| x.kind == IssueKind::TravelThroughBoard)
+        .map(|x| x.location)
+        .collect();
     assert_eq!(
         board,
         vec![
             Location::HomeApproach { to: Some(0) },
-            Location::Travel { from: Some(0), to: Some(1) },
+            Location::Travel {
+                from: Some(0),
+                to: Some(1)
+            },
             Location::HomeReturn { from: Some(1) },
         ]
     );
     let deep = find(&i, IssueKind::TooDeep);
-    assert_eq!((deep.location, deep.first_sample, deep.count), (Location::Cut { cut: 0 }, 100, 50));
+    assert_eq!(
+        (deep.location, deep.first_sample, deep.count),
+        (Location::Cut { cut: 0 }, 100, 50)
+    );
     assert_eq!(deep.location.responsible_cut(), Some(0));
     assert!((deep.value - 0.008).abs() < 1e-12 && deep.limit == 0.0068);
     // Just above the clearance is fine; just below is not.
@@ -226,7 +278,9 @@ fn travel_through_board_and_too_deep() {
     }
     assert!(issues(&ok).is_empty());
     let i = issues(&t);
-    assert!(i.iter().any(|x| x.kind == IssueKind::TravelThroughBoard && x.count == 50));
+    assert!(i
+        .iter()
+        .any(|x| x.kind == IssueKind::TravelThroughBoard && x.count == 50));
 }
 
 #[test]
@@ -238,7 +292,9 @@ fn timing() {
     assert_eq!(i[0].first_sample, 77);
     let mut t = good();
     t.samples[78].t = t.samples[77].t;
-    assert!(issues(&t).iter().any(|x| x.kind == IssueKind::Timing && x.first_sample == 78));
+    assert!(issues(&t)
+        .iter()
+        .any(|x| x.kind == IssueKind::Timing && x.first_sample == 78));
     let mut t = good();
     t.period = 0.0;
     assert_eq!(kinds(&issues(&t)), vec![IssueKind::Timing]);
@@ -255,10 +311,14 @@ fn every_kind_has_a_name_and_a_lowercase_message() {
     t.samples[160].pose.position.x += 0.03;
     t.samples[260].pose.position.z = SURFACE_Z - 0.012;
     let i = issues(&t);
-    let messages: Vec<String> = i.iter().map(|x| format!("{}: {}", x.kind.name(), x.message())).collect();
-    for m in &messages {
+    let messages: Vec<String> = i
+        .iter()
+        .map(|x| format!("{}: {}", x.kind.name(), x.message()))
+        .collect();
+    for x in &i {
+        let m = x.message();
         assert!(!m.ends_with('.'), "{m}");
-        assert_eq!(m.chars().next().unwrap().is_lowercase(), true);
+        assert!(m.starts_with(|c: char| c.is_lowercase()), "{m}");
     }
     insta::assert_snapshot!(messages.join("\n"));
 }

@@ -4,7 +4,9 @@
 mod motion_common;
 
 use carvec::motion::format::{Format, Meta, Program, ToolInfo};
-use carvec::motion::{build, check, MotionConfig, MotionError, SegmentKind, Thresholds, Trajectory};
+use carvec::motion::{
+    build, check, MotionConfig, MotionError, SegmentKind, Thresholds, Trajectory,
+};
 use motion_common::{cut_path, panel, settings, SURFACE_Z};
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -41,7 +43,11 @@ fn velocities(t: &Trajectory) -> Vec<Vector3<f64>> {
 fn parsed_back_from_every_format() {
     let traj = build(&three_cuts(), &config(Some([0.4, 0.0, 0.25]))).unwrap();
     let meta = meta();
-    let program = Program { trajectory: &traj, meta: &meta, cuts: &[] };
+    let program = Program {
+        trajectory: &traj,
+        meta: &meta,
+        cuts: &[],
+    };
     for format in Format::ALL {
         let text = format.dialect().write(&program);
         let parsed = format.dialect().parse(&text).unwrap();
@@ -52,8 +58,15 @@ fn parsed_back_from_every_format() {
         let s = &parsed.samples;
         for (n, w) in s.windows(2).enumerate() {
             assert!(w[1].t > w[0].t, "{format:?}: time not increasing at {n}");
-            assert!((w[1].t - (n + 1) as f64 * 0.01).abs() < 1e-9, "{format:?}: off period");
-            let dot = w[0].pose.orientation.coords.dot(&w[1].pose.orientation.coords);
+            assert!(
+                (w[1].t - (n + 1) as f64 * 0.01).abs() < 1e-9,
+                "{format:?}: off period"
+            );
+            let dot = w[0]
+                .pose
+                .orientation
+                .coords
+                .dot(&w[1].pose.orientation.coords);
             assert!(dot > 0.0, "{format:?}: sign flip at {n}");
         }
         for x in s {
@@ -63,11 +76,27 @@ fn parsed_back_from_every_format() {
         // cut end it leaves from or descends onto; the level move reaches the safe height.
         let safe = SURFACE_Z + 0.012;
         for (i, run) in runs(s, SegmentKind::Travel).iter().enumerate() {
-            let lowest_end = run.first().unwrap().pose.position.z.min(run.last().unwrap().pose.position.z);
-            let top = run.iter().map(|x| x.pose.position.z).fold(f64::MIN, f64::max);
-            assert!(top >= safe - 1e-6, "travel {i} does not reach the safe height");
+            let lowest_end = run
+                .first()
+                .unwrap()
+                .pose
+                .position
+                .z
+                .min(run.last().unwrap().pose.position.z);
+            let top = run
+                .iter()
+                .map(|x| x.pose.position.z)
+                .fold(f64::MIN, f64::max);
+            assert!(
+                top >= safe - 1e-6,
+                "travel {i} does not reach the safe height"
+            );
             for x in run {
-                assert!(x.pose.position.z >= safe.min(lowest_end) - 1e-6, "travel {i} dips at {}", x.t);
+                assert!(
+                    x.pose.position.z >= safe.min(lowest_end) - 1e-6,
+                    "travel {i} dips at {}",
+                    x.t
+                );
             }
         }
         // Rest at both ends: the first and last sample interval hardly move, and the
@@ -78,7 +107,10 @@ fn parsed_back_from_every_format() {
         assert!((s[0].pose.position - s[s.len() - 1].pose.position).norm() < 1e-9);
         assert_eq!(s[0].kind, SegmentKind::Home);
         // The checks pass on what was read back.
-        let issues = check(&parsed.to_trajectory(), &Thresholds::from_settings(&settings(None)));
+        let issues = check(
+            &parsed.to_trajectory(),
+            &Thresholds::from_settings(&settings(None)),
+        );
         assert!(issues.is_empty(), "{format:?}: {issues:#?}");
     }
 }
@@ -111,7 +143,9 @@ fn no_velocity_jumps_at_the_joins() {
     assert!(worst < 0.5 * 1.05, "largest velocity change {worst} m/s²");
     // Every join between kinds is crossed smoothly.
     let s = &traj.samples;
-    let joins: Vec<usize> = (1..s.len()).filter(|&n| s[n].kind != s[n - 1].kind).collect();
+    let joins: Vec<usize> = (1..s.len())
+        .filter(|&n| s[n].kind != s[n - 1].kind)
+        .collect();
     assert!(joins.len() >= 12, "{}", joins.len());
     for n in joins {
         if n + 1 < v.len() {
@@ -123,29 +157,45 @@ fn no_velocity_jumps_at_the_joins() {
     let mut worst: f64 = 0.0;
     let w: Vec<Vector3<f64>> = s
         .windows(2)
-        .map(|p| carvec::motion::rotation_vector(&(p[1].pose.orientation * p[0].pose.orientation.inverse())) / traj.period)
+        .map(|p| {
+            carvec::motion::rotation_vector(
+                &(p[1].pose.orientation * p[0].pose.orientation.inverse()),
+            ) / traj.period
+        })
         .collect();
     for p in w.windows(2) {
         worst = worst.max((p[1] - p[0]).norm() / traj.period);
     }
-    assert!(worst < 4.0 * 1.05, "largest angular velocity change {worst} rad/s²");
+    assert!(
+        worst < 4.0 * 1.05,
+        "largest angular velocity change {worst} rad/s²"
+    );
 }
 
 #[test]
-fn default_home_is_above_the_first_cut() {
+fn default_home_is_where_the_descent_onto_the_first_cut_starts() {
     let cuts = three_cuts();
     let traj = build(&cuts, &config(None)).unwrap();
     let start = cuts[0].poses[0].position;
     let home = traj.home.position;
-    let height = (SURFACE_Z + 0.012).max(start.z);
-    assert!((home - Vector3::new(start.x, start.y, height)).norm() < 1e-12);
+    // At or above the safe height, a little before the cut's start, so the descent meets
+    // the cut moving the way the cut begins.
+    assert!(home.z >= (SURFACE_Z + 0.012).max(start.z) - 1e-12);
+    assert!((home.xy() - start.xy()).norm() < 0.05);
+    let entry = cuts[0].poses[1].position - start;
+    assert!((start - home).dot(&entry) > 0.0);
+    assert_eq!(traj.samples[0].pose.position, home);
     assert_eq!(traj.home.orientation, cuts[0].poses[0].orientation);
     let last = traj.samples.last().unwrap();
     assert!((last.pose.position - home).norm() < 1e-12);
     assert_eq!(last.kind, SegmentKind::Home);
     assert_eq!(last.cut, None);
     // The cuts' own samples are reproduced: cut 0 starts on the grid.
-    let first_cut = traj.samples.iter().find(|s| s.kind == SegmentKind::Approach).unwrap();
+    let first_cut = traj
+        .samples
+        .iter()
+        .find(|s| s.kind == SegmentKind::Approach)
+        .unwrap();
     assert!((first_cut.pose.position - start).norm() < 1e-12);
 }
 
@@ -177,14 +227,23 @@ fn bad_inputs_are_errors_not_panics() {
     let mut c = cut_path(7, [0.45, 0.0], 0.0, 0.03, 0.0, 50);
     c.times[10] = c.times[9];
     let e = build(&[c], &config(None)).unwrap_err();
-    assert!(e.to_string().contains("cut 7") && e.to_string().contains("not increasing"), "{e}");
+    assert!(
+        e.to_string().contains("cut 7") && e.to_string().contains("not increasing"),
+        "{e}"
+    );
     let mut c = cut_path(3, [0.45, 0.0], 0.0, 0.03, 0.0, 50);
     c.poses[4].position.x = f64::NAN;
-    assert!(matches!(build(&[c], &config(None)), Err(MotionError::BadCutPath { cut: 3, .. })));
+    assert!(matches!(
+        build(&[c], &config(None)),
+        Err(MotionError::BadCutPath { cut: 3, .. })
+    ));
     let mut cfg = config(None);
     cfg.period = 0.0;
     let e = build(&three_cuts(), &cfg).unwrap_err();
-    assert_eq!(e.to_string(), "invalid motion setting `period`: must be a positive number, found 0");
+    assert_eq!(
+        e.to_string(),
+        "invalid motion setting `period`: must be a positive number, found 0"
+    );
 }
 
 #[test]
@@ -194,9 +253,21 @@ fn determinism() {
     let b = build(&panel(30, 120), &config(None)).unwrap();
     assert_eq!(a, b);
     for format in Format::ALL {
-        let pa = Program { trajectory: &a, meta: &meta, cuts: &[] };
-        let pb = Program { trajectory: &b, meta: &meta, cuts: &[] };
-        assert_eq!(format.dialect().write(&pa), format.dialect().write(&pb), "{format:?}");
+        let pa = Program {
+            trajectory: &a,
+            meta: &meta,
+            cuts: &[],
+        };
+        let pb = Program {
+            trajectory: &b,
+            meta: &meta,
+            cuts: &[],
+        };
+        assert_eq!(
+            format.dialect().write(&pa),
+            format.dialect().write(&pb),
+            "{format:?}"
+        );
     }
 }
 
@@ -205,15 +276,25 @@ fn written_atomically_and_read_back() {
     let dir = tempfile::tempdir().unwrap();
     let traj = build(&three_cuts(), &config(None)).unwrap();
     let meta = meta();
-    let program = Program { trajectory: &traj, meta: &meta, cuts: &[] };
+    let program = Program {
+        trajectory: &traj,
+        meta: &meta,
+        cuts: &[],
+    };
     for format in Format::ALL {
-        let path = dir.path().join(format!("out.{}", format.dialect().extension()));
+        let path = dir
+            .path()
+            .join(format!("out.{}", format.dialect().extension()));
         assert_eq!(Format::from_extension(&path), Some(format));
         format.write_file(&path, &program).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         assert_eq!(text, format.dialect().write(&program));
     }
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 3, "no temporary files left");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        3,
+        "no temporary files left"
+    );
 }
 
 proptest! {
@@ -222,7 +303,7 @@ proptest! {
     #[test]
     fn random_cuts_travel_above_the_board(
         cuts in prop::collection::vec(
-            (0.35f64..0.65, -0.2f64..0.2, -3.14f64..3.14, 0.01f64..0.07, -30.0f64..30.0),
+            (0.35f64..0.65, -0.2f64..0.2, -std::f64::consts::PI..std::f64::consts::PI, 0.01f64..0.07, -30.0f64..30.0),
             1..4,
         ),
         home in prop::option::of((0.3f64..0.6, -0.2f64..0.2, 0.0f64..0.3)),

@@ -76,10 +76,7 @@ impl<'a> CutInterp<'a> {
     /// Second derivative of the Hermite interval `k` at its start (`at_end = false`) or end.
     fn accel(&self, k: usize, at_end: bool) -> Vector3<f64> {
         let h = self.path.times[k + 1] - self.path.times[k];
-        let (p0, p1) = (
-            self.path.poses[k].position,
-            self.path.poses[k + 1].position,
-        );
+        let (p0, p1) = (self.path.poses[k].position, self.path.poses[k + 1].position);
         let (m0, m1) = (self.tangents[k], self.tangents[k + 1]);
         if at_end {
             (p0 * 6.0 + m0 * (2.0 * h) - p1 * 6.0 + m1 * (4.0 * h)) / (h * h)

@@ -202,7 +202,7 @@ impl CutPath {
             return Err(bad(format!("first time is {} s, not 0", self.times[0])));
         }
         for (i, w) in self.times.windows(2).enumerate() {
-            if !(w[1] > w[0]) || !w[1].is_finite() {
+            if w[1].is_nan() || w[1] <= w[0] || !w[1].is_finite() {
                 return Err(bad(format!("time of sample {} is not increasing", i + 1)));
             }
         }
@@ -213,7 +213,9 @@ impl CutPath {
                 return Err(bad(format!("pose of sample {i} is not finite")));
             }
             if (q.norm() - 1.0).abs() > 1e-6 {
-                return Err(bad(format!("orientation of sample {i} is not a unit quaternion")));
+                return Err(bad(format!(
+                    "orientation of sample {i} is not a unit quaternion"
+                )));
             }
         }
         let d = self.duration();

@@ -134,7 +134,8 @@ pub fn is_still(a: &End, b: &End) -> bool {
         && b.a.norm() < tiny
 }
 
-/// The least duration (geometric search in 10% steps, at most 80 steps) for which the
+/// The least duration (geometric search in 10% steps from `max|v| / accel`, at most 80
+/// steps; closed form for rest to rest) for which the
 /// span from `a` to `b` keeps within `bounds`, each bound raised to the end conditions' own
 /// magnitudes (so a cut that ends faster than travel may still be left smoothly); at least
 /// `min`. `None` when no duration in the search works: matching a large end acceleration
@@ -146,13 +147,12 @@ pub fn least_duration(a: &End, b: &End, bounds: Bounds, min: f64) -> Option<f64>
         accel: bounds.accel.max(a.a.norm()).max(b.a.norm()),
     };
     let len = (b.p - a.p).norm();
-    let mut t = rest_to_rest_duration(len, bounds).max(min);
     let zero = Vector3::zeros();
     if a.v == zero && b.v == zero && a.a == zero && b.a == zero {
-        return Some(t);
+        return Some(rest_to_rest_duration(len, bounds).max(min));
     }
-    // Stopping from the end speeds takes about v / a.
-    t = t.max(a.v.norm().max(b.v.norm()) / bounds.accel);
+    // Changing speed by v takes at least v / a; search up from there.
+    let mut t = (a.v.norm().max(b.v.norm()) / bounds.accel).max(min);
     for _ in 0..80 {
         let (v, acc) = Quintic::new(a, b, t).peaks();
         if v <= bounds.speed * (1.0 + 1e-9) && acc <= bounds.accel * (1.0 + 1e-9) {
@@ -177,8 +177,7 @@ pub fn fit(a: &End, b: &End, bounds: Bounds, min: f64) -> (End, End, f64) {
             speed: bounds.speed.max(a.v.norm()).max(b.v.norm()),
             accel: bounds.accel,
         };
-        let base = rest_to_rest_duration((b.p - a.p).norm(), bounds).max(min);
-        base.max(a.v.norm().max(b.v.norm()) / bounds.accel) * 1.1f64.powi(80)
+        (a.v.norm().max(b.v.norm()) / bounds.accel).max(min) * 1.1f64.powi(80)
     });
     (a2, b2, t)
 }
@@ -226,7 +225,13 @@ mod tests {
             let s = 10.0 * tau.powi(3) - 15.0 * tau.powi(4) + 6.0 * tau.powi(5);
             assert!((q.position(2.0 * tau).x - s).abs() < 1e-12);
         }
-        let d = rest_to_rest_duration(1.0, Bounds { speed: 0.5, accel: 100.0 });
+        let d = rest_to_rest_duration(
+            1.0,
+            Bounds {
+                speed: 0.5,
+                accel: 100.0,
+            },
+        );
         let (peak_v, _) = Quintic::new(&a, &b, d).peaks();
         assert!((peak_v - 0.5).abs() < 1e-9, "{peak_v}");
     }
@@ -239,10 +244,16 @@ mod tests {
             a: v(0.0, 0.0, 0.0),
         };
         let b = End::rest(v(0.0, 0.0, 0.012));
-        let bounds = Bounds { speed: 0.06, accel: 0.5 };
+        let bounds = Bounds {
+            speed: 0.06,
+            accel: 0.5,
+        };
         let t = least_duration(&a, &b, bounds, 0.0).unwrap();
         let (pv, pa) = Quintic::new(&a, &b, t).peaks();
-        assert!(pv <= 0.06 * (1.0 + 1e-9) && pa <= 0.5 * (1.0 + 1e-9), "{pv} {pa}");
+        assert!(
+            pv <= 0.06 * (1.0 + 1e-9) && pa <= 0.5 * (1.0 + 1e-9),
+            "{pv} {pa}"
+        );
         // The search steps from the rest-to-rest duration; when it stepped, one step
         // shorter breaks a bound.
         let fast = End {
@@ -250,9 +261,12 @@ mod tests {
             ..a
         };
         let t = least_duration(&fast, &b, bounds, 0.0).unwrap();
-        assert!(t > (0.05 / 0.5f64).max(rest_to_rest_duration(0.012, bounds)) * 1.05);
+        assert!(t > 0.05 / 0.5 * 1.05);
         let (pv, pa) = Quintic::new(&fast, &b, t).peaks();
-        assert!(pv <= 0.06 * (1.0 + 1e-9) && pa <= 0.5 * (1.0 + 1e-9), "{pv} {pa}");
+        assert!(
+            pv <= 0.06 * (1.0 + 1e-9) && pa <= 0.5 * (1.0 + 1e-9),
+            "{pv} {pa}"
+        );
         let (pv, pa) = Quintic::new(&fast, &b, t / 1.1).peaks();
         assert!(pv > 0.06 || pa > 0.5, "{pv} {pa}");
     }
@@ -267,10 +281,16 @@ mod tests {
             v: v(0.015, 0.0, -0.138),
             a: v(0.0, 0.0, 0.514),
         };
-        let bounds = Bounds { speed: 0.06, accel: 0.5 };
+        let bounds = Bounds {
+            speed: 0.06,
+            accel: 0.5,
+        };
         assert_eq!(least_duration(&a, &b, bounds, 0.01), None);
         let (a2, b2, t) = fit(&a, &b, bounds, 0.01);
-        assert_eq!((a2.a, b2.a, b2.v), (Vector3::zeros(), Vector3::zeros(), b.v));
+        assert_eq!(
+            (a2.a, b2.a, b2.v),
+            (Vector3::zeros(), Vector3::zeros(), b.v)
+        );
         let (pv, pa) = Quintic::new(&a2, &b2, t).peaks();
         assert!(pv <= 0.138_82 && pa <= 0.514 * (1.0 + 1e-9), "{pv} {pa}");
     }

@@ -1,26 +1,29 @@
 //! Travel: joining the cuts into one timed program, and sampling it.
 //!
-//! Between consecutive cuts the tool lifts straight up to the travel height, moves level
-//! to above the next cut, and descends onto the next cut's first pose. The travel height
-//! is the safe height above the surface, or higher when a cut ends or starts above it (so a
-//! lift never moves down). Each of the three moves is a quintic span ([`super::quintic`]):
-//! the lift leaves the cut with the cut's own velocity and acceleration and stops above it;
+//! Between consecutive cuts the tool lifts to the travel height, moves level to above the
+//! next cut, and descends onto the next cut's first pose. The travel height is the safe
+//! height above the surface, or higher when a cut ends or starts above it (so a lift never
+//! moves down). Each of the three moves is a quintic span ([`super::quintic`]): the lift
+//! leaves the cut with the cut's own velocity and acceleration and comes to rest at the
+//! travel height above the point half a ramp distance (`0.75 |v|² / a`) along the cut's
+//! exit velocity, so it slows down the way the cut was going instead of doubling back;
 //! the level move runs rest to rest on a minimum-jerk profile while the orientation turns
 //! by SLERP (shortest arc) from the last cut's final orientation to the next cut's first;
-//! the descent starts at rest and meets the next cut with its velocity and acceleration.
+//! the descent starts at rest above the point half a ramp distance before the next cut's
+//! start (against its entry velocity) and meets the cut with its velocity and acceleration.
 //! During the lift and the descent the orientation is held, plus a blend `q ⊗ exp(r(t))`
 //! with `r` a quintic in rotation vectors that carries the cut's end angular velocity
 //! smoothly to zero. Nothing jumps at a join: position, velocity and acceleration (and
 //! angular velocity) are continuous.
 //!
 //! Durations: each span gets the least duration (10% grid) that keeps within the travel
-//! speed and acceleration (and the travel angular speed and acceleration), and each chain
-//! of moves is stretched so the next cut starts on the output sample grid.
+//! speed and acceleration (and the travel angular speed and acceleration), and the level
+//! move of each chain is stretched so the next cut starts on the output sample grid.
 //!
 //! The program starts at rest at the home pose, moves to above the first cut and descends;
 //! after the last cut it lifts and returns to the home pose, where it ends at rest. The
-//! home position is the header's `home`; without one, the point above the first cut's
-//! first pose at the travel height. The home orientation is the first cut's first
+//! home position is the header's `home`; without one, the point the descent onto the
+//! first cut starts from (at the safe height above and slightly before the cut's start). The home orientation is the first cut's first
 //! orientation, so the program ends in the pose it started in.
 
 use super::interp::CutInterp;
@@ -154,7 +157,7 @@ enum Turn {
 
 #[derive(Debug, Clone)]
 enum Body<'a> {
-    Move(Quintic, Turn),
+    Move(Box<(Quintic, Turn)>),
     Cut(CutInterp<'a>, &'a CutPath),
 }
 
@@ -180,10 +183,10 @@ pub fn build(cuts: &[CutPath], config: &MotionConfig) -> Result<Trajectory, Moti
     let interps: Vec<CutInterp> = cuts.iter().map(CutInterp::new).collect();
     let floor = config.surface_z + config.safe_z;
     let q_home = first.poses[0].orientation;
-    let first_start = interps[0].start().p;
+    let start0 = start_state(&interps[0]);
     let home_pos = config
         .home
-        .unwrap_or_else(|| Vector3::new(first_start.x, first_start.y, floor.max(first_start.z)));
+        .unwrap_or_else(|| ramp_point(config, &start0.pos, -1.0, floor));
     let home = State {
         pos: End::rest(home_pos),
         q: q_home,
@@ -191,9 +194,18 @@ pub fn build(cuts: &[CutPath], config: &MotionConfig) -> Result<Trajectory, Moti
     };
     let mut pieces: Vec<Piece> = Vec::new();
     let mut t = 0.0;
-    let start0 = start_state(&interps[0]);
-    let up0 = above(&start0.pos.p, floor);
-    chain(config, &mut pieces, &mut t, &home, home_pos, up0, &start0, SegmentKind::Home, Some(first.index));
+    let up0 = ramp_point(config, &start0.pos, -1.0, floor);
+    chain(
+        config,
+        &mut pieces,
+        &mut t,
+        &home,
+        home_pos,
+        up0,
+        &start0,
+        SegmentKind::Home,
+        Some(first.index),
+    );
     for (i, (c, interp)) in cuts.iter().zip(&interps).enumerate() {
         let duration = c.duration();
         pieces.push(Piece {
@@ -208,30 +220,66 @@ pub fn build(cuts: &[CutPath], config: &MotionConfig) -> Result<Trajectory, Moti
             let from = end_state(interp);
             let to = start_state(&interps[i + 1]);
             let height = floor.max(from.pos.p.z).max(to.pos.p.z);
-            let (a, b) = (above(&from.pos.p, height), above(&to.pos.p, height));
-            chain(config, &mut pieces, &mut t, &from, a, b, &to, SegmentKind::Travel, Some(next.index));
+            let a = ramp_point(config, &from.pos, 1.0, height);
+            let b = ramp_point(config, &to.pos, -1.0, height);
+            chain(
+                config,
+                &mut pieces,
+                &mut t,
+                &from,
+                a,
+                b,
+                &to,
+                SegmentKind::Travel,
+                Some(next.index),
+            );
         }
     }
     let from = end_state(interps.last().expect("cuts is not empty"));
-    let up = above(&from.pos.p, floor);
-    chain(config, &mut pieces, &mut t, &from, up, home_pos, &home, SegmentKind::Home, None);
+    let up = ramp_point(config, &from.pos, 1.0, floor);
+    chain(
+        config,
+        &mut pieces,
+        &mut t,
+        &from,
+        up,
+        home_pos,
+        &home,
+        SegmentKind::Home,
+        None,
+    );
     let count = (t / config.period).round();
-    if !(count < MAX_SAMPLES as f64) {
+    if count.is_nan() || count >= MAX_SAMPLES as f64 {
         return Err(MotionError::TooManySamples {
             samples: count,
             duration: t,
         });
     }
-    Ok(sample(&pieces, t, config.period, Pose::new(home_pos, q_home)))
+    Ok(sample(
+        &pieces,
+        t,
+        config.period,
+        Pose::new(home_pos, q_home),
+    ))
 }
 
-fn above(p: &Vector3<f64>, height: f64) -> Vector3<f64> {
+/// Where a lift from a cut's end (`sign = 1`) comes to rest, or a descent onto a cut's
+/// start (`sign = -1`) starts from: half the ramp distance along the cut's velocity (a span
+/// from rest over that distance reaches the velocity on the smoothstep profile
+/// `v (3τ² − 2τ³)`, peaking at the travel acceleration), raised to at least `height`.
+fn ramp_point(config: &MotionConfig, end: &End, sign: f64, height: f64) -> Vector3<f64> {
+    let ramp = 1.5 * end.v.norm() / config.travel_accel;
+    let p = end.p + end.v * (sign * ramp / 2.0);
     Vector3::new(p.x, p.y, height.max(p.z))
 }
 
 fn start_state(c: &CutInterp) -> State {
     let (q, w) = c.start_rotation();
-    State { pos: c.start(), q, w }
+    State {
+        pos: c.start(),
+        q,
+        w,
+    }
 }
 
 fn end_state(c: &CutInterp) -> State {
@@ -240,7 +288,7 @@ fn end_state(c: &CutInterp) -> State {
 }
 
 /// Appends lift (`from` to `a`), level move (`a` to `b`) and descent (`b` to `to`), the
-/// last span stretched so that the chain ends on the sample grid.
+/// level move (or the last span) stretched so that the chain ends on the sample grid.
 #[allow(clippy::too_many_arguments)]
 fn chain<'a>(
     config: &MotionConfig,
@@ -263,8 +311,8 @@ fn chain<'a>(
     let (lift_a, lift_b, lift_p) = fit(&from.pos, &End::rest(a), pos_b, min);
     let (_, _, lift_r) = fit(&w_from, &zero, rot_b, min);
     let angle = rotation_angle(&from.q, &to.q);
-    let move_t = rest_to_rest_duration((b - a).norm(), pos_b)
-        .max(rest_to_rest_duration(angle, rot_b));
+    let move_t =
+        rest_to_rest_duration((b - a).norm(), pos_b).max(rest_to_rest_duration(angle, rot_b));
     let (down_a, down_b, down_p) = fit(&End::rest(b), &to.pos, pos_b, min);
     let (_, _, down_r) = fit(&zero, &w_to, rot_b, min);
     let (lift_t, down_t) = (lift_p.max(lift_r), down_p.max(down_r));
@@ -282,12 +330,18 @@ fn chain<'a>(
         spans.push(2);
     }
     let mut durations = [lift_t, move_t, down_t];
-    // Stretch the last span so the chain ends on the grid.
+    // Stretch the level move (rest to rest, so stretching only slows it), or else the
+    // last span, so the chain ends on the grid.
     let total: f64 = spans.iter().map(|&i| durations[i]).sum();
-    if let Some(&last) = spans.last() {
+    let stretch = if spans.contains(&1) {
+        Some(1)
+    } else {
+        spans.last().copied()
+    };
+    if let Some(i) = stretch {
         let end = *t + total;
         let ticks = (end / config.period - 1e-9).ceil();
-        durations[last] += (ticks * config.period - end).max(0.0);
+        durations[i] += (ticks * config.period - end).max(0.0);
     }
     let floor = config.surface_z + config.clearance;
     for i in spans {
@@ -311,7 +365,7 @@ fn chain<'a>(
             duration: d,
             kind,
             cut,
-            body: Body::Move(pos, turn),
+            body: Body::Move(Box::new((pos, turn))),
         });
         *t += d;
     }
@@ -329,7 +383,16 @@ fn safe_quintic(a: &End, b: &End, d: f64, floor: f64) -> Quintic {
     if hull_ok(a, b) {
         return Quintic::new(a, b, d);
     }
-    let (a2, b2) = (End { a: Vector3::zeros(), ..*a }, End { a: Vector3::zeros(), ..*b });
+    let (a2, b2) = (
+        End {
+            a: Vector3::zeros(),
+            ..*a
+        },
+        End {
+            a: Vector3::zeros(),
+            ..*b
+        },
+    );
     Quintic::new(&a2, &b2, d)
 }
 
@@ -350,10 +413,13 @@ impl Piece<'_> {
     fn eval(&self, t: f64) -> (Pose, SegmentKind) {
         let local = (t - self.start).clamp(0.0, self.duration);
         match &self.body {
-            Body::Move(pos, turn) => {
+            Body::Move(span) => {
+                let (pos, turn) = &**span;
                 let q = match turn {
                     Turn::Slerp(a, b) => slerp(a, b, min_jerk(local / self.duration)),
-                    Turn::Blend(base, r) => base * UnitQuaternion::from_scaled_axis(r.position(local)),
+                    Turn::Blend(base, r) => {
+                        base * UnitQuaternion::from_scaled_axis(r.position(local))
+                    }
                 };
                 (Pose::new(pos.position(local), q), self.kind)
             }
@@ -412,7 +478,11 @@ fn segments(pieces: &[Piece]) -> Vec<Segment> {
             }),
             Body::Cut(_, path) => {
                 let bounds = [0.0, path.cut_start, path.cut_end, p.duration];
-                let kinds = [SegmentKind::Approach, SegmentKind::Cut, SegmentKind::Retract];
+                let kinds = [
+                    SegmentKind::Approach,
+                    SegmentKind::Cut,
+                    SegmentKind::Retract,
+                ];
                 for (j, kind) in kinds.into_iter().enumerate() {
                     if bounds[j + 1] > bounds[j] {
                         out.push(Segment {

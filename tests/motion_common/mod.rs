@@ -54,7 +54,14 @@ pub fn settings(home: Option<[f64; 3]>) -> Settings {
 
 /// A cut of drawn length `len` (m) from `start` (base frame x, y) along `heading` (rad),
 /// curving with signed `curvature` (1/m), sampled at `n` evenly spaced times.
-pub fn cut_path(index: usize, start: [f64; 2], heading: f64, len: f64, curvature: f64, n: usize) -> CutPath {
+pub fn cut_path(
+    index: usize,
+    start: [f64; 2],
+    heading: f64,
+    len: f64,
+    curvature: f64,
+    n: usize,
+) -> CutPath {
     let (h, d): (f64, f64) = (0.025, 0.001);
     let r = (d / (h + d)).powf(0.25);
     let (u_s, u_e) = ((1.0 - r) / 2.0, (1.0 + r) / 2.0);
@@ -84,7 +91,10 @@ pub fn cut_path(index: usize, start: [f64; 2], heading: f64, len: f64, curvature
         let yt = zt.cross(&xt);
         let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[xt, yt, zt]));
         times.push(duration * u);
-        poses.push(Pose::new(Vector3::new(x, y, z), UnitQuaternion::from_rotation_matrix(&rot)));
+        poses.push(Pose::new(
+            Vector3::new(x, y, z),
+            UnitQuaternion::from_rotation_matrix(&rot),
+        ));
     }
     CutPath {
         index,
@@ -101,7 +111,14 @@ pub fn panel(count: usize, n: usize) -> Vec<CutPath> {
         .map(|i| {
             let (row, col) = (i / 20, i % 20);
             let heading = if i % 2 == 0 { 0.3 } else { -0.3 };
-            cut_path(i, [0.40 + 0.012 * col as f64, -0.10 + 0.02 * row as f64], heading, 0.03, 0.0, n)
+            cut_path(
+                i,
+                [0.40 + 0.012 * col as f64, -0.10 + 0.02 * row as f64],
+                heading,
+                0.03,
+                0.0,
+                n,
+            )
         })
         .collect()
 }

@@ -87,7 +87,15 @@ struct Collector {
 }
 
 impl Collector {
-    fn add(&mut self, kind: IssueKind, location: Location, sample: usize, t: f64, value: f64, limit: f64) {
+    fn add(
+        &mut self,
+        kind: IssueKind,
+        location: Location,
+        sample: usize,
+        t: f64,
+        value: f64,
+        limit: f64,
+    ) {
         if let Some(last) = self
             .issues
             .iter_mut()
@@ -96,7 +104,11 @@ impl Collector {
         {
             if last.first_sample + last.count == sample {
                 last.count += 1;
-                let worse = if kind.lower_is_worse() { value < last.value } else { value > last.value };
+                let worse = if kind.lower_is_worse() {
+                    value < last.value
+                } else {
+                    value > last.value
+                };
                 if worse {
                     last.value = value;
                     last.t = t;
@@ -142,13 +154,21 @@ fn locations(samples: &[Sample]) -> Vec<Location> {
 
 fn finite(s: &Sample) -> bool {
     s.pose.position.iter().all(|v| v.is_finite())
-        && s.pose.orientation.quaternion().coords.iter().all(|v| v.is_finite())
+        && s.pose
+            .orientation
+            .quaternion()
+            .coords
+            .iter()
+            .all(|v| v.is_finite())
 }
 
 /// World-frame angular velocity from `a` to `b` over `dt` (rad/s).
 fn angular_rate(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, dt: f64) -> Vector3<f64> {
     rotation_vector(&(b * a.inverse())) / dt
 }
+
+/// Linear velocity, angular velocity and the interval they were taken over.
+type Rates = (Vector3<f64>, Vector3<f64>, f64);
 
 /// Checks a trajectory and returns its issues, ordered by first sample and kind.
 pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
@@ -162,7 +182,8 @@ pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
         let (t, l) = (s.t, loc[n]);
         if period_ok {
             let due = n as f64 * traj.period;
-            if !((s.t - due).abs() <= th.time_tolerance) {
+            let off = (s.t - due).abs();
+            if off.is_nan() || off > th.time_tolerance {
                 c.add(IssueKind::Timing, l, n, t, s.t, traj.period);
             }
         } else if n == 0 {
@@ -188,7 +209,7 @@ pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
         }
     }
     // Differences between consecutive samples.
-    let mut vel: Vec<Option<(Vector3<f64>, Vector3<f64>, f64)>> = vec![None; samples.len()];
+    let mut vel: Vec<Option<Rates>> = vec![None; samples.len()];
     for n in 1..samples.len() {
         let (a, b) = (&samples[n - 1], &samples[n]);
         if !(sound[n - 1] && sound[n]) {
@@ -208,7 +229,7 @@ pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
             c.add(IssueKind::OrientationJump, l, n, t, turn, th.max_step_angle);
         }
         let dt = b.t - a.t;
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             if period_ok {
                 c.add(IssueKind::Timing, l, n, t, b.t, traj.period);
             }
@@ -220,7 +241,14 @@ pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
             c.add(IssueKind::Speed, l, n, t, v.norm(), th.max_speed);
         }
         if w.norm() > th.max_angular_speed {
-            c.add(IssueKind::AngularSpeed, l, n, t, w.norm(), th.max_angular_speed);
+            c.add(
+                IssueKind::AngularSpeed,
+                l,
+                n,
+                t,
+                w.norm(),
+                th.max_angular_speed,
+            );
         }
         vel[n] = Some((v, w, dt));
     }
@@ -235,7 +263,14 @@ pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
             c.add(IssueKind::Acceleration, l, n, t, acc, th.max_accel);
         }
         if alpha > th.max_angular_accel {
-            c.add(IssueKind::AngularAcceleration, l, n, t, alpha, th.max_angular_accel);
+            c.add(
+                IssueKind::AngularAcceleration,
+                l,
+                n,
+                t,
+                alpha,
+                th.max_angular_accel,
+            );
         }
     }
     // Rest at both ends.
@@ -244,12 +279,19 @@ pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
         for (i, k) in [(1, 0), (n - 1, n - 1)] {
             if let Some((v, _, _)) = vel[i] {
                 if v.norm() > th.rest_speed {
-                    c.add(IssueKind::NotAtRest, loc[k], k, samples[k].t, v.norm(), th.rest_speed);
+                    c.add(
+                        IssueKind::NotAtRest,
+                        loc[k],
+                        k,
+                        samples[k].t,
+                        v.norm(),
+                        th.rest_speed,
+                    );
                 }
             }
         }
     }
     let mut issues = c.issues;
-    issues.sort_by(|a, b| (a.first_sample, a.kind).cmp(&(b.first_sample, b.kind)));
+    issues.sort_by_key(|i| (i.first_sample, i.kind));
     issues
 }

@@ -61,7 +61,10 @@ impl TrajectoryFormat for Csv {
             .clone();
         let found: Vec<&str> = headers.iter().collect();
         if found.join(",") != HEADER {
-            return Err(ParseError::new(1, format!("expected header `{HEADER}`, found `{}`", found.join(","))));
+            return Err(ParseError::new(
+                1,
+                format!("expected header `{HEADER}`, found `{}`", found.join(",")),
+            ));
         }
         let names: Vec<&str> = HEADER.split(',').collect();
         let mut samples = Vec::new();
@@ -69,20 +72,23 @@ impl TrajectoryFormat for Csv {
             let line = i + 2;
             let r = record.map_err(|e| ParseError::new(line, format!("unreadable row: {e}")))?;
             if r.len() != 10 {
-                return Err(ParseError::new(line, format!("expected 10 columns, found {}", r.len())));
+                return Err(ParseError::new(
+                    line,
+                    format!("expected 10 columns, found {}", r.len()),
+                ));
             }
             let mut v = [0.0; 8];
             for (k, slot) in v.iter_mut().enumerate() {
                 *slot = number(&r[k], names[k], line)?;
             }
-            let kind = SegmentKind::from_name(&r[8])
-                .ok_or_else(|| ParseError::new(line, format!("unknown segment kind `{}`", &r[8])))?;
+            let kind = SegmentKind::from_name(&r[8]).ok_or_else(|| {
+                ParseError::new(line, format!("unknown segment kind `{}`", &r[8]))
+            })?;
             let cut = match &r[9] {
                 "" => None,
-                c => Some(
-                    c.parse::<usize>()
-                        .map_err(|_| ParseError::new(line, format!("cut index is not a number: `{c}`")))?,
-                ),
+                c => Some(c.parse::<usize>().map_err(|_| {
+                    ParseError::new(line, format!("cut index is not a number: `{c}`"))
+                })?),
             };
             samples.push(Sample {
                 t: v[0],

@@ -63,13 +63,25 @@ struct ToolDto {
 
 fn field(out: &mut String, name: &str, value: &impl Serialize) {
     let text = serde_json::to_string(value).expect("plain data serialises");
-    out.push_str(&format!("  {}: {text},\n", serde_json::to_string(name).expect("a string")));
+    out.push_str(&format!(
+        "  {}: {text},\n",
+        serde_json::to_string(name).expect("a string")
+    ));
 }
 
 fn sample_row(s: &Sample) -> Value {
     let mut row: Vec<Value> = vec![round(s.t, DECIMALS_LINEAR).into()];
-    row.extend(s.pose.position.iter().map(|v| Value::from(round(*v, DECIMALS_LINEAR))));
-    row.extend(xyzw(&s.pose).iter().map(|v| Value::from(round(*v, DECIMALS_QUAT))));
+    row.extend(
+        s.pose
+            .position
+            .iter()
+            .map(|v| Value::from(round(*v, DECIMALS_LINEAR))),
+    );
+    row.extend(
+        xyzw(&s.pose)
+            .iter()
+            .map(|v| Value::from(round(*v, DECIMALS_QUAT))),
+    );
     row.push(s.kind.name().into());
     row.push(s.cut.map_or(Value::Null, Value::from));
     Value::Array(row)
@@ -91,34 +103,62 @@ impl TrajectoryFormat for Json {
         out.push_str("{\n");
         field(&mut out, "format", &FORMAT_NAME);
         field(&mut out, "version", &VERSION);
-        field(&mut out, "units", &serde_json::json!({"length": "m", "time": "s"}));
+        field(
+            &mut out,
+            "units",
+            &serde_json::json!({"length": "m", "time": "s"}),
+        );
         field(&mut out, "frame", &"robot base");
         field(&mut out, "quaternion_order", &["x", "y", "z", "w"]);
         field(&mut out, "period", &round(traj.period, 9));
-        field(&mut out, "duration", &round(traj.duration(), DECIMALS_LINEAR));
+        field(
+            &mut out,
+            "duration",
+            &round(traj.duration(), DECIMALS_LINEAR),
+        );
         let tool = ToolDto {
             name: meta.tool.name.clone(),
             flange_to_tcp: PoseDto::from(&meta.tool.flange_to_tcp),
-            f_t_ee: meta.tool.f_t_ee_column_major().map(|v| round(v, DECIMALS_QUAT)).to_vec(),
+            f_t_ee: meta
+                .tool
+                .f_t_ee_column_major()
+                .map(|v| round(v, DECIMALS_QUAT))
+                .to_vec(),
         };
         field(&mut out, "tool", &tool);
         field(&mut out, "library", &meta.library);
         field(&mut out, "source", &meta.source);
-        field(&mut out, "generator", &format!("carvec {}", env!("CARGO_PKG_VERSION")));
+        field(
+            &mut out,
+            "generator",
+            &format!("carvec {}", env!("CARGO_PKG_VERSION")),
+        );
         field(&mut out, "home", &PoseDto::from(&traj.home));
-        field(&mut out, "columns", &["t", "x", "y", "z", "qx", "qy", "qz", "qw", "kind", "cut"]);
+        field(
+            &mut out,
+            "columns",
+            &["t", "x", "y", "z", "qx", "qy", "qz", "qw", "kind", "cut"],
+        );
         out.push_str("  \"cuts\": [");
         for (i, c) in program.cuts.iter().enumerate() {
             out.push_str(if i == 0 { "\n    " } else { ",\n    " });
             out.push_str(&serde_json::to_string(c).expect("plain data serialises"));
         }
-        out.push_str(if program.cuts.is_empty() { "],\n" } else { "\n  ],\n" });
+        out.push_str(if program.cuts.is_empty() {
+            "],\n"
+        } else {
+            "\n  ],\n"
+        });
         out.push_str("  \"samples\": [");
         for (i, s) in traj.samples.iter().enumerate() {
             out.push_str(if i == 0 { "\n    " } else { ",\n    " });
             out.push_str(&sample_row(s).to_string());
         }
-        out.push_str(if traj.samples.is_empty() { "]\n" } else { "\n  ]\n" });
+        out.push_str(if traj.samples.is_empty() {
+            "]\n"
+        } else {
+            "\n  ]\n"
+        });
         out.push_str("}\n");
         out
     }
@@ -141,14 +181,19 @@ impl TrajectoryFormat for Json {
         if doc.format != FORMAT_NAME || doc.version != VERSION {
             return Err(ParseError::new(
                 0,
-                format!("expected `{FORMAT_NAME}` version {VERSION}, found `{}` version {}", doc.format, doc.version),
+                format!(
+                    "expected `{FORMAT_NAME}` version {VERSION}, found `{}` version {}",
+                    doc.format, doc.version
+                ),
             ));
         }
         let samples = doc
             .samples
             .iter()
             .enumerate()
-            .map(|(i, row)| parse_row(row).map_err(|m| ParseError::new(0, format!("sample {i}: {m}"))))
+            .map(|(i, row)| {
+                parse_row(row).map_err(|m| ParseError::new(0, format!("sample {i}: {m}")))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Parsed {
             period: Some(doc.period),
@@ -173,7 +218,9 @@ fn parse_row(row: &[Value]) -> Result<Sample, String> {
     }
     let mut v = [0.0; 8];
     for (k, slot) in v.iter_mut().enumerate() {
-        *slot = row[k].as_f64().ok_or_else(|| format!("value {k} is not a number"))?;
+        *slot = row[k]
+            .as_f64()
+            .ok_or_else(|| format!("value {k} is not a number"))?;
     }
     let kind = row[8]
         .as_str()
@@ -181,7 +228,10 @@ fn parse_row(row: &[Value]) -> Result<Sample, String> {
         .ok_or_else(|| format!("unknown segment kind {}", row[8]))?;
     let cut = match &row[9] {
         Value::Null => None,
-        c => Some(c.as_u64().ok_or_else(|| format!("cut index is not a number: {c}"))? as usize),
+        c => Some(
+            c.as_u64()
+                .ok_or_else(|| format!("cut index is not a number: {c}"))? as usize,
+        ),
     };
     Ok(Sample {
         t: v[0],

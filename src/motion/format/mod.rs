@@ -53,7 +53,7 @@ impl Parsed {
     /// period, or the first sample interval when none is declared; home the declared one
     /// or the first sample's pose; no segments.
     pub fn to_trajectory(&self) -> Trajectory {
-        let period = self.period.unwrap_or_else(|| match self.samples.as_slice() {
+        let period = self.period.unwrap_or(match self.samples.as_slice() {
             [a, b, ..] => b.t - a.t,
             _ => f64::NAN,
         });
@@ -120,7 +120,9 @@ impl Format {
     /// The format for a file name's extension (case-insensitive), if any.
     pub fn from_extension(path: &Path) -> Option<Format> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
-        Format::ALL.into_iter().find(|f| f.dialect().extension() == ext)
+        Format::ALL
+            .into_iter()
+            .find(|f| f.dialect().extension() == ext)
     }
 
     /// The format with this name (`traj`, `json`, `csv`).
@@ -229,9 +231,18 @@ mod tests {
 
     #[test]
     fn formats_by_extension_and_name() {
-        assert_eq!(Format::from_extension(Path::new("a/rope.TRAJ")), Some(Format::Traj));
-        assert_eq!(Format::from_extension(Path::new("rope.json")), Some(Format::Json));
-        assert_eq!(Format::from_extension(Path::new("rope.csv")), Some(Format::Csv));
+        assert_eq!(
+            Format::from_extension(Path::new("a/rope.TRAJ")),
+            Some(Format::Traj)
+        );
+        assert_eq!(
+            Format::from_extension(Path::new("rope.json")),
+            Some(Format::Json)
+        );
+        assert_eq!(
+            Format::from_extension(Path::new("rope.csv")),
+            Some(Format::Csv)
+        );
         assert_eq!(Format::from_extension(Path::new("rope.gcode")), None);
         assert_eq!(Format::from_extension(Path::new("rope")), None);
         assert_eq!(Format::from_name("json"), Some(Format::Json));

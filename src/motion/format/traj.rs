@@ -142,7 +142,10 @@ impl TrajectoryFormat for Traj {
             let n = i + 1;
             if n == 1 {
                 if line.trim_end() != MAGIC {
-                    return Err(ParseError::new(1, format!("expected `{MAGIC}`, found `{line}`")));
+                    return Err(ParseError::new(
+                        1,
+                        format!("expected `{MAGIC}`, found `{line}`"),
+                    ));
                 }
                 continue;
             }
@@ -168,7 +171,10 @@ impl TrajectoryFormat for Traj {
         if count.parse::<usize>().ok() != Some(samples.len()) {
             return Err(ParseError::new(
                 *sl,
-                format!("header says `{count}` samples, the file has {}", samples.len()),
+                format!(
+                    "header says `{count}` samples, the file has {}",
+                    samples.len()
+                ),
             ));
         }
         let (hl, home) = get("home")?;
@@ -195,7 +201,10 @@ impl TrajectoryFormat for Traj {
 fn parse_pose(text: &str, name: &str, line: usize) -> Result<Pose, ParseError> {
     let fields: Vec<&str> = text.split_whitespace().collect();
     if fields.len() != 7 {
-        return Err(ParseError::new(line, format!("`{name}` needs 7 numbers, found {}", fields.len())));
+        return Err(ParseError::new(
+            line,
+            format!("`{name}` needs 7 numbers, found {}", fields.len()),
+        ));
     }
     let mut v = [0.0; 7];
     for (slot, f) in v.iter_mut().zip(&fields) {
@@ -209,7 +218,10 @@ pub fn parse_sample(line: &str, n: usize) -> Result<Sample, ParseError> {
     const NAMES: [&str; 8] = ["t", "x", "y", "z", "qx", "qy", "qz", "qw"];
     let fields: Vec<&str> = line.split_whitespace().collect();
     if fields.len() != 10 {
-        return Err(ParseError::new(n, format!("expected 10 columns, found {}", fields.len())));
+        return Err(ParseError::new(
+            n,
+            format!("expected 10 columns, found {}", fields.len()),
+        ));
     }
     let mut v = [0.0; 8];
     for (k, slot) in v.iter_mut().enumerate() {
