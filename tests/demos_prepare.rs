@@ -231,3 +231,33 @@ fn no_surface_crossing_names_file_and_line() {
         "{err}"
     );
 }
+
+#[test]
+fn prepared_states_regress_to_weights_that_reproduce_them() {
+    use carvec::promp::{regression::DEFAULT_LAMBDA, Basis, Ridge, Trajectory};
+    let demos = vec![
+        make(&spec(5, 0.4, (1.2, 3.0, 1.0), 0.3), &tool()).0,
+        make(&spec(6, -0.8, (1.6, 2.2, 1.4), 0.3), &tool()).0,
+    ];
+    let prep = prepare(&set_of(demos), &PrepareParams::default(), false).unwrap();
+    let basis = Basis::default();
+    let ridge = Ridge::new(&basis, &prep.phases, DEFAULT_LAMBDA).unwrap();
+    let traj = Trajectory::new(basis, 6);
+    for d in &prep.demos {
+        let w = ridge.fit(&d.states);
+        let back = traj.states(&w, &prep.phases);
+        // positions within 0.5 mm everywhere (the entry kink is the hardest part)
+        let err = (0..3)
+            .map(|c| (back.column(c) - d.states.column(c)).amax())
+            .fold(0.0, f64::max);
+        assert!(err < 5e-4, "max position error {err}");
+        // the mean trajectory's surface crossings are near the aligned cut phases
+        let (zs, ze) = traj.cut_phases(&w, 2000).unwrap();
+        assert!(
+            (zs - prep.cut_start).abs() < 0.03,
+            "{zs} vs {}",
+            prep.cut_start
+        );
+        assert!((ze - prep.cut_end).abs() < 0.03, "{ze} vs {}", prep.cut_end);
+    }
+}

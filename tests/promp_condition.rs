@@ -102,6 +102,15 @@ fn precomputed_gain_is_reused_across_observations() {
         assert_eq!(pre.posterior_cov(), &b.cov);
         assert!((pre.log_likelihood(vals).unwrap() - ll).abs() < 1e-9);
     }
+    // the fast low-rank posterior mean equals mu + K r with the dense gain
+    let r = DVector::from_vec(values.clone()) - pre.predicted();
+    let dense = &pr.mean + pre.gain() * r;
+    assert!((pre.posterior_mean(&values).unwrap() - dense).amax() < 1e-12);
+    let ev = pre.evidence(&values).unwrap();
+    assert_eq!(
+        pre.posterior_mean_from(&ev),
+        pre.posterior_mean(&values).unwrap()
+    );
     // conditioning on exactly the predicted observations leaves the mean unchanged
     let predicted: Vec<f64> = pre.predicted().iter().copied().collect();
     assert!((pre.posterior_mean(&predicted).unwrap() - &pr.mean).amax() < 1e-15);

@@ -23,8 +23,10 @@
 //!
 //! Nothing above but the residual `o - H mu` depends on the observed values: for a fixed
 //! prior (a library component) and fixed phases (the component's cutting segment and a
-//! sample count), `S`, its factor, `K` and `Sigma+` are computed once ([`Precomputed`]) and
-//! every drawn cut then costs a triangular solve and a matrix-vector product.
+//! sample count), `S`, its factors, `K` and `Sigma+` are computed once ([`Precomputed`]);
+//! every drawn cut then costs two small matrix-vector products per component for the
+//! likelihood, and one more for the winner's posterior mean (the low-rank form is
+//! described at [`Precomputed`]).
 
 use super::Trajectory;
 use nalgebra::{DMatrix, DVector};
@@ -52,6 +54,23 @@ pub struct Observed {
 }
 
 impl Observed {
+    /// The layout of a drawn cut: local x and y (DoFs 0 and 1) at `m` points evenly
+    /// spaced in arc length, their phases `z_O` from 0 to 1 embedded into a component's
+    /// cutting segment, `z_hat = z_s + z_O (z_e - z_s)`, with noise standard deviation
+    /// `noise_std` (m) on both.
+    pub fn drawn(cut_start: f64, cut_end: f64, m: usize, noise_std: f64) -> Observed {
+        let phases = super::basis::even_phases(m)
+            .into_iter()
+            .map(|z| cut_start + z * (cut_end - cut_start))
+            .collect();
+        let v = noise_std * noise_std;
+        Observed {
+            dofs: vec![0, 1],
+            phases,
+            noise: vec![v, v],
+        }
+    }
+
     /// Number of scalar observations `n = m * dofs.len()`.
     pub fn len(&self) -> usize {
         self.phases.len() * self.dofs.len()
@@ -70,6 +89,9 @@ pub enum ConditionError {
     /// prior, or a covariance that is not a covariance).
     #[error("the observation covariance `H Sigma H^T + Sigma_O` is not positive definite")]
     NotPositiveDefinite,
+    /// An observation noise variance that is zero, negative or not finite.
+    #[error("observation noise variances must be positive and finite")]
+    NonPositiveNoise,
     /// Sizes do not fit together.
     #[error("{what}: expected {expected}, found {found}")]
     Dimension {
@@ -211,39 +233,79 @@ pub fn log_likelihood_per_step(
 }
 
 /// Everything of the conditioning that depends only on the prior and the phases.
+///
+/// Per-cut work uses the low-rank structure of `S = Sigma_O + B C B^T`: `B` holds the
+/// basis rows of the observed DoFs (`n x q`, `q = k L`) and `C` is the prior covariance of
+/// the observed DoFs' weights (`q x q`). With `C = R R^T` and
+/// `M = I + R^T B^T Sigma_O^-1 B R = Lambda Lambda^T` (Cholesky factors; `M` has every
+/// eigenvalue at least 1, so it is well conditioned), `E = Lambda^-1 R^T` and
+/// `g = B^T Sigma_O^-1 r` for the residual `r = o - H mu`:
+///
+/// - `r^T S^-1 r = r^T Sigma_O^-1 r - |E g|^2` and `log det S = log det Sigma_O + log det M`
+///   (matrix determinant lemma), so the exact log-likelihood costs `O(n L + q^2)`;
+/// - `K r = Sigma_{:,obs} R^-T Lambda^-T (E g)`: conditioning reuses `E g` and costs one
+///   `P x q` product.
+///
+/// The dense gain `K` and `Sigma+` are kept as well (for inspection and uncertainty).
+/// Requires positive observation noise.
 #[derive(Debug, Clone)]
 pub struct Precomputed {
     k: usize,
-    /// `H mu`.
+    m: usize,
+    l: usize,
+    /// `H mu`, time-major.
     predicted: DVector<f64>,
-    /// Lower Cholesky factor of `S`.
-    chol_l: DMatrix<f64>,
+    /// Per observed DoF `j`: `Phi^T / noise_j` (`L x m`).
+    basis_t: Vec<DMatrix<f64>>,
+    /// `1 / noise_j`.
+    inv_noise: Vec<f64>,
+    /// `E = Lambda^-1 R^T` (`q x q`).
+    e: DMatrix<f64>,
+    /// `Sigma_{:,obs} R^-T Lambda^-T` (`P x q`).
+    cond: DMatrix<f64>,
     /// `n log 2 pi + log det S`.
     norm_const: f64,
-    /// Per time step: lower Cholesky factor of the `k x k` diagonal block of `S`,
-    /// column-major, and that block's normalising constant.
-    step_chol: Vec<(Vec<f64>, f64)>,
+    /// Per time step: lower Cholesky factor of the `k x k` diagonal block of `S`
+    /// and that block's normalising constant.
+    step_chol: Vec<(DMatrix<f64>, f64)>,
     /// `P x n` gain `K`.
     gain: DMatrix<f64>,
     prior_mean: DVector<f64>,
     posterior_cov: DMatrix<f64>,
 }
 
+/// What one cut's observations tell about one component: the exact log-likelihood and
+/// the whitened statistic that conditioning reuses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evidence {
+    /// `log N(o | H mu, S)`.
+    pub log_likelihood: f64,
+    /// `E g` (length `q`).
+    whitened: DVector<f64>,
+}
+
+fn chol_lower(a: DMatrix<f64>) -> Result<DMatrix<f64>, ConditionError> {
+    Ok(a.cholesky().ok_or(ConditionError::NotPositiveDefinite)?.l())
+}
+
 impl Precomputed {
-    /// Factors `S` and forms the gain and posterior covariance for `prior` observed as
-    /// `obs`.
+    /// Factors everything for `prior` observed as `obs` (noise variances must be > 0).
     pub fn new(
         traj: &Trajectory,
         prior: &Gaussian,
         obs: &Observed,
     ) -> Result<Self, ConditionError> {
         check(traj, prior, obs, None)?;
+        if obs.noise.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
+            return Err(ConditionError::NonPositiveNoise);
+        }
         let l = traj.basis.len();
         let k = obs.dofs.len();
         let m = obs.phases.len();
         let n = m * k;
+        let q = k * l;
         let phi = traj.basis.matrix(&obs.phases); // m x L
-                                                  // H Sigma (n x P), built block by block from the basis rows.
+                                                  // Dense pieces: H Sigma (n x P) and S (n x n), for K, Sigma+ and the per-step form.
         let mut h_sigma = DMatrix::zeros(n, traj.weight_len());
         for (j, &d) in obs.dofs.iter().enumerate() {
             let rows = &phi * prior.cov.rows(d * l, l); // m x P
@@ -251,7 +313,6 @@ impl Precomputed {
                 h_sigma.row_mut(t * k + j).copy_from(&rows.row(t));
             }
         }
-        // S = (H Sigma) H^T + Sigma_O (n x n).
         let mut s = DMatrix::zeros(n, n);
         for (j, &d) in obs.dofs.iter().enumerate() {
             let cols = h_sigma.columns(d * l, l) * phi.transpose(); // n x m
@@ -267,18 +328,47 @@ impl Precomputed {
         let s = (&s + s.transpose()) * 0.5;
         let mut step_chol = Vec::with_capacity(m);
         for t in 0..m {
-            let block = s.view((t * k, t * k), (k, k)).clone_owned();
-            let c = block
-                .cholesky()
-                .ok_or(ConditionError::NotPositiveDefinite)?;
-            let log_det: f64 = c.l().diagonal().iter().map(|d| 2.0 * d.ln()).sum();
-            step_chol.push((c.l().as_slice().to_vec(), k as f64 * LN_2PI + log_det));
+            let lt = chol_lower(s.view((t * k, t * k), (k, k)).clone_owned())?;
+            let log_det: f64 = lt.diagonal().iter().map(|d| 2.0 * d.ln()).sum();
+            step_chol.push((lt, k as f64 * LN_2PI + log_det));
         }
         let chol = s.cholesky().ok_or(ConditionError::NotPositiveDefinite)?;
-        let log_det: f64 = chol.l().diagonal().iter().map(|d| 2.0 * d.ln()).sum();
         let gain = chol.solve(&h_sigma).transpose();
         let mut posterior_cov = &prior.cov - &gain * &h_sigma;
         posterior_cov = (&posterior_cov + posterior_cov.transpose()) * 0.5;
+
+        // Low-rank pieces.
+        let idx: Vec<usize> = obs.dofs.iter().flat_map(|&d| d * l..(d + 1) * l).collect();
+        let c = prior.cov.select_rows(&idx).select_columns(&idx);
+        let r = chol_lower(c)?;
+        let phtph = phi.tr_mul(&phi);
+        let mut nmat = DMatrix::zeros(q, q);
+        for (j, v) in obs.noise.iter().enumerate() {
+            nmat.view_mut((j * l, j * l), (l, l))
+                .copy_from(&(&phtph / *v));
+        }
+        let mut mm = r.tr_mul(&nmat) * &r;
+        for i in 0..q {
+            mm[(i, i)] += 1.0;
+        }
+        let mm = (&mm + mm.transpose()) * 0.5;
+        let lam = chol_lower(mm)?;
+        let e = lam
+            .solve_lower_triangular(&r.transpose())
+            .ok_or(ConditionError::NotPositiveDefinite)?;
+        // cond^T = Lambda^-1 R^-1 Sigma_{obs,:}
+        let sigma_obs_rows = prior.cov.select_rows(&idx); // q x P
+        let tmp = r
+            .solve_lower_triangular(&sigma_obs_rows)
+            .ok_or(ConditionError::NotPositiveDefinite)?;
+        let cond = lam
+            .solve_lower_triangular(&tmp)
+            .ok_or(ConditionError::NotPositiveDefinite)?
+            .transpose();
+        let log_det_noise: f64 = obs.noise.iter().map(|v| m as f64 * v.ln()).sum();
+        let log_det_m: f64 = lam.diagonal().iter().map(|d| 2.0 * d.ln()).sum();
+        let basis_t = obs.noise.iter().map(|v| phi.transpose() / *v).collect();
+
         let mut predicted = DVector::zeros(n);
         for (j, &d) in obs.dofs.iter().enumerate() {
             let pm = &phi * prior.mean.rows(d * l, l);
@@ -288,9 +378,14 @@ impl Precomputed {
         }
         Ok(Precomputed {
             k,
+            m,
+            l,
             predicted,
-            chol_l: chol.l(),
-            norm_const: n as f64 * LN_2PI + log_det,
+            basis_t,
+            inv_noise: obs.noise.iter().map(|v| 1.0 / v).collect(),
+            e,
+            cond,
+            norm_const: n as f64 * LN_2PI + log_det_noise + log_det_m,
             step_chol,
             gain,
             prior_mean: prior.mean.clone(),
@@ -313,7 +408,7 @@ impl Precomputed {
         &self.predicted
     }
 
-    /// The gain `K = Sigma H^T S^-1` (`P x n`).
+    /// The dense gain `K = Sigma H^T S^-1` (`P x n`).
     pub fn gain(&self) -> &DMatrix<f64> {
         &self.gain
     }
@@ -323,7 +418,7 @@ impl Precomputed {
         &self.posterior_cov
     }
 
-    fn residual(&self, values: &[f64]) -> Result<Vec<f64>, ConditionError> {
+    fn check_len(&self, values: &[f64]) -> Result<(), ConditionError> {
         if values.len() != self.len() {
             return Err(ConditionError::Dimension {
                 what: "observation count",
@@ -331,41 +426,65 @@ impl Precomputed {
                 found: values.len(),
             });
         }
-        Ok(values
-            .iter()
-            .zip(self.predicted.iter())
-            .map(|(o, p)| o - p)
-            .collect())
+        Ok(())
+    }
+
+    /// The exact log-likelihood of `values` and the statistic conditioning reuses.
+    pub fn evidence(&self, values: &[f64]) -> Result<Evidence, ConditionError> {
+        self.check_len(values)?;
+        let (k, m, l) = (self.k, self.m, self.l);
+        let mut g = DVector::zeros(k * l);
+        let mut rj = DVector::zeros(m);
+        let mut quad = 0.0;
+        for j in 0..k {
+            let inv = self.inv_noise[j];
+            for t in 0..m {
+                let r = values[t * k + j] - self.predicted[t * k + j];
+                rj[t] = r;
+                quad += r * r * inv;
+            }
+            g.rows_mut(j * l, l).gemv(1.0, &self.basis_t[j], &rj, 0.0);
+        }
+        let whitened = &self.e * g;
+        quad -= whitened.norm_squared();
+        Ok(Evidence {
+            log_likelihood: -0.5 * (self.norm_const + quad),
+            whitened,
+        })
     }
 
     /// The exact joint log-likelihood `log N(values | H mu, S)`.
     pub fn log_likelihood(&self, values: &[f64]) -> Result<f64, ConditionError> {
-        let mut r = self.residual(values)?;
-        let q = forward_substitute_sq(&self.chol_l, &mut r);
-        Ok(-0.5 * (self.norm_const + q))
+        Ok(self.evidence(values)?.log_likelihood)
     }
 
-    /// The study's per-step product form of the log-likelihood.
-    pub fn log_likelihood_per_step(&self, values: &[f64]) -> Result<f64, ConditionError> {
-        let r = self.residual(values)?;
-        let k = self.k;
-        let mut ll = 0.0;
-        let mut u = vec![0.0; k];
-        for (t, (lc, c)) in self.step_chol.iter().enumerate() {
-            u.copy_from_slice(&r[t * k..(t + 1) * k]);
-            let lm = DMatrix::from_column_slice(k, k, lc);
-            let q = forward_substitute_sq(&lm, &mut u);
-            ll += -0.5 * (c + q);
-        }
-        Ok(ll)
+    /// The posterior mean for evidence computed by [`Precomputed::evidence`] on this
+    /// component.
+    pub fn posterior_mean_from(&self, ev: &Evidence) -> DVector<f64> {
+        let mut mean = self.prior_mean.clone();
+        mean.gemv(1.0, &self.cond, &ev.whitened, 1.0);
+        mean
     }
 
     /// The posterior mean `mu + K (values - H mu)`.
     pub fn posterior_mean(&self, values: &[f64]) -> Result<DVector<f64>, ConditionError> {
-        let r = DVector::from_vec(self.residual(values)?);
-        let mut mean = self.prior_mean.clone();
-        mean.gemv(1.0, &self.gain, &r, 1.0);
-        Ok(mean)
+        Ok(self.posterior_mean_from(&self.evidence(values)?))
+    }
+
+    /// The study's per-step product form of the log-likelihood.
+    pub fn log_likelihood_per_step(&self, values: &[f64]) -> Result<f64, ConditionError> {
+        self.check_len(values)?;
+        let k = self.k;
+        let mut ll = 0.0;
+        let mut u = vec![0.0; k];
+        for (t, (lm, c)) in self.step_chol.iter().enumerate() {
+            for (j, uj) in u.iter_mut().enumerate() {
+                *uj = values[t * k + j] - self.predicted[t * k + j];
+            }
+            let q = forward_substitute_sq(lm, &mut u);
+            ll += -0.5 * (c + q);
+        }
+        Ok(ll)
     }
 }
 

@@ -57,6 +57,14 @@ impl Trajectory {
         self.basis.matrix(phases) * wm
     }
 
+    /// The states for a precomputed `T x L` basis matrix (`Basis::matrix` of the output
+    /// phases, computed once per sample count), as a `T x D` matrix.
+    pub fn states_from_matrix(&self, phi: &DMatrix<f64>, w: &DVector<f64>) -> DMatrix<f64> {
+        let l = self.basis.len();
+        let wm = nalgebra::DMatrixView::from_slice(w.as_slice(), l, self.dofs);
+        phi * wm
+    }
+
     /// Mean and covariance of the state at phase `z` under `N(mean, cov)` of the weights,
     /// plus the state noise `sigma_y` (per-DoF variances, added on the diagonal).
     pub fn distribution(
