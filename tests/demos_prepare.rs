@@ -242,9 +242,20 @@ fn prepared_states_regress_to_weights_that_reproduce_them() {
     let prep = prepare(&set_of(demos), &PrepareParams::default(), false).unwrap();
     let basis = Basis::default();
     let ridge = Ridge::new(&basis, &prep.phases, DEFAULT_LAMBDA).unwrap();
-    let traj = Trajectory::new(basis, 6);
-    for d in &prep.demos {
+    let traj = Trajectory::new(basis.clone(), 6);
+    let all = prep.weights(&basis, DEFAULT_LAMBDA).unwrap();
+    assert_eq!(all.shape(), (2, 120));
+    for (i, d) in prep.demos.iter().enumerate() {
         let w = ridge.fit(&d.states);
+        assert_eq!(all.row(i).transpose(), w);
+        // the drawn cut of a straight demonstration: a 30 mm line along local y from the origin
+        let path = d.cut_path(&prep.phases, prep.cut_start, prep.cut_end, 31);
+        for (j, p) in path.iter().enumerate() {
+            assert!(
+                p[0].abs() < 1e-9 && (p[1] - 0.001 * j as f64).abs() < 2e-5,
+                "{j}: {p:?}"
+            );
+        }
         let back = traj.states(&w, &prep.phases);
         // positions within 0.5 mm everywhere (the entry kink is the hardest part)
         let err = (0..3)

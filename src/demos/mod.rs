@@ -13,6 +13,7 @@ pub mod error;
 pub mod frame;
 pub mod io;
 pub mod prepare;
+mod resample;
 pub mod writer;
 
 pub use error::DemoError;

@@ -26,6 +26,7 @@
 //! all in the hemisphere of the data set's mean orientation.
 
 use super::frame::cut_frame;
+use super::resample::{cut_arc, pose_at, time_at_fraction};
 use super::{DemoError, DemoSet, Demonstration};
 use crate::promp::basis::even_phases;
 use crate::promp::quat;
@@ -87,6 +88,75 @@ pub struct PreparedDemo {
     pub duration: f64,
     /// Duration of the cut (s).
     pub cut_duration: f64,
+}
+
+impl PreparedDemo {
+    /// The cut as a drawing would show it: the board-plane (local x, y) path of the
+    /// cutting segment, phases `cut_start..=cut_end` of `phases` (the set's aligned
+    /// phases and mean cut phases), resampled at `m >= 2` points of equal arc length,
+    /// in this demonstration's local frame (m). Used to test recognition on
+    /// demonstrations and to measure training log-likelihoods.
+    pub fn cut_path(
+        &self,
+        phases: &[f64],
+        cut_start: f64,
+        cut_end: f64,
+        m: usize,
+    ) -> Vec<[f64; 2]> {
+        let at = |z: f64| {
+            let k = phases
+                .partition_point(|&p| p <= z)
+                .clamp(1, phases.len() - 1);
+            let f = ((z - phases[k - 1]) / (phases[k] - phases[k - 1])).clamp(0.0, 1.0);
+            let c = |d: usize| self.states[(k - 1, d)] * (1.0 - f) + self.states[(k, d)] * f;
+            [c(0), c(1)]
+        };
+        let mut pts = vec![at(cut_start)];
+        for (t, &z) in phases.iter().enumerate() {
+            if z > cut_start && z < cut_end {
+                pts.push([self.states[(t, 0)], self.states[(t, 1)]]);
+            }
+        }
+        pts.push(at(cut_end));
+        let mut cum = vec![0.0];
+        for w in pts.windows(2) {
+            let d = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+            cum.push(cum[cum.len() - 1] + d);
+        }
+        let total = cum[cum.len() - 1];
+        even_phases(m.max(2))
+            .into_iter()
+            .map(|f| {
+                let s = f * total;
+                let k = cum.partition_point(|&c| c <= s).clamp(1, pts.len() - 1);
+                let span = cum[k] - cum[k - 1];
+                let u = if span > 0.0 {
+                    ((s - cum[k - 1]) / span).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                [
+                    pts[k - 1][0] + u * (pts[k][0] - pts[k - 1][0]),
+                    pts[k - 1][1] + u * (pts[k][1] - pts[k - 1][1]),
+                ]
+            })
+            .collect()
+    }
+}
+
+impl Prepared {
+    /// The `N x (L D)` matrix of weight vectors, one row per demonstration (input order),
+    /// by ridge regression of the states onto `basis` with regularisation `lambda`
+    /// (see [`crate::promp::regression`]); `None` if the regression system is singular.
+    pub fn weights(&self, basis: &crate::promp::Basis, lambda: f64) -> Option<DMatrix<f64>> {
+        let ridge = crate::promp::Ridge::new(basis, &self.phases, lambda)?;
+        let p = basis.len() * crate::promp::trajectory::STATE_LAYOUT.len();
+        let mut w = DMatrix::zeros(self.demos.len(), p);
+        for (i, d) in self.demos.iter().enumerate() {
+            w.row_mut(i).copy_from(&ridge.fit(&d.states).transpose());
+        }
+        Some(w)
+    }
 }
 
 /// A prepared demonstration set.
@@ -279,80 +349,4 @@ fn trim(
         }
     }
     (a.min(s - 1), b.max(e))
-}
-
-/// Position `i` smoothed by a centred moving average of up to `half` samples on each
-/// side, using only samples in `lo..=hi` (the cut), always symmetric so that steady
-/// motion is not biased.
-fn smoothed(demo: &Demonstration, i: usize, half: usize, (lo, hi): (usize, usize)) -> Vector3<f64> {
-    let k = half.min(i - lo).min(hi - i);
-    let sum: Vector3<f64> = (i - k..=i + k)
-        .map(|j| demo.poses[j].translation.vector)
-        .sum();
-    sum / (2 * k + 1) as f64
-}
-
-/// The cut's (time, arc fraction) table from its start to its end time, and its length in
-/// the board plane. The end points are the interpolated surface crossings; the samples
-/// between them are smoothed within the cut only (smoothing across the entry would mix in
-/// the approach). A tiny share of elapsed time is mixed into the fraction so it is
-/// strictly increasing even where the tool pauses.
-fn cut_arc(demo: &Demonstration, (ts, te): (f64, f64), width: f64) -> (Vec<(f64, f64)>, f64) {
-    let n = demo.times.len();
-    let dt = (demo.times[n - 1] - demo.times[0]) / (n - 1) as f64;
-    let half = (0.5 * width / dt).round() as usize;
-    let at = |t: f64| {
-        let k = demo.times.partition_point(|&x| x <= t).clamp(1, n - 1);
-        let (t0, t1) = (demo.times[k - 1], demo.times[k]);
-        let f = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
-        demo.poses[k - 1].translation.vector * (1.0 - f) + demo.poses[k].translation.vector * f
-    };
-    let inside: Vec<usize> = (0..n)
-        .filter(|&i| demo.times[i] > ts && demo.times[i] < te)
-        .collect();
-    let mut pts = vec![(ts, at(ts))];
-    if let (Some(&lo), Some(&hi)) = (inside.first(), inside.last()) {
-        for &i in &inside {
-            pts.push((demo.times[i], smoothed(demo, i, half, (lo, hi))));
-        }
-    }
-    pts.push((te, at(te)));
-    let mut cum = vec![0.0];
-    for w in pts.windows(2) {
-        let d = w[1].1 - w[0].1;
-        cum.push(cum[cum.len() - 1] + d.x.hypot(d.y));
-    }
-    let length = cum[cum.len() - 1];
-    let eps = 1e-6 * length.max(1e-9);
-    let total = length + eps;
-    let table = pts
-        .iter()
-        .zip(&cum)
-        .map(|((t, _), c)| (*t, (c + eps * (t - ts) / (te - ts)) / total))
-        .collect();
-    (table, length)
-}
-
-fn time_at_fraction(table: &[(f64, f64)], f: f64) -> f64 {
-    let k = table
-        .partition_point(|&(_, x)| x <= f)
-        .clamp(1, table.len() - 1);
-    let (t0, f0) = table[k - 1];
-    let (t1, f1) = table[k];
-    t0 + (t1 - t0) * ((f - f0) / (f1 - f0)).clamp(0.0, 1.0)
-}
-
-/// The pose at time `t`, interpolated (linear position, slerp orientation).
-fn pose_at(demo: &Demonstration, t: f64) -> Isometry3<f64> {
-    let n = demo.times.len();
-    let k = demo.times.partition_point(|&x| x <= t).clamp(1, n - 1);
-    let (t0, t1) = (demo.times[k - 1], demo.times[k]);
-    let f = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
-    let (a, b) = (&demo.poses[k - 1], &demo.poses[k]);
-    let p = a.translation.vector * (1.0 - f) + b.translation.vector * f;
-    let q = a
-        .rotation
-        .try_slerp(&b.rotation, f, 1e-12)
-        .unwrap_or(a.rotation);
-    Isometry3::from_parts(p.into(), q)
 }
