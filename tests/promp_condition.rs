@@ -129,3 +129,24 @@ fn conditioned_mean_follows_low_noise_observations() {
         assert!((y[1] - values[2 * t + 1]).abs() < 1e-5);
     }
 }
+
+#[test]
+fn posterior_over_components_is_normalised_and_stable() {
+    use carvec::promp::posterior_probabilities;
+    let p = posterior_probabilities(
+        &[0.5f64.ln(), 0.25f64.ln(), 0.25f64.ln()],
+        &[-1e4, -1e4 + 2f64.ln(), -2e4],
+    );
+    assert!((p[0] - 0.5).abs() < 1e-12 && (p[1] - 0.5).abs() < 1e-12 && p[2] == 0.0);
+    assert!(posterior_probabilities(&[], &[]).is_empty());
+}
+
+#[test]
+fn drawn_layout_embeds_phases_in_the_cut() {
+    let obs = Observed::drawn(0.3, 0.7, 5, 1e-3);
+    assert_eq!(obs.dofs, vec![0, 1]);
+    assert_eq!(obs.phases.len(), 5);
+    assert!((obs.phases[0] - 0.3).abs() < 1e-15 && (obs.phases[4] - 0.7).abs() < 1e-15);
+    assert!((obs.phases[2] - 0.5).abs() < 1e-15);
+    assert!((obs.noise[0] - 1e-6).abs() < 1e-20);
+}

@@ -139,6 +139,24 @@ fn check(
     Ok(())
 }
 
+/// The posterior `p(k | O)` of each component from its log mixing weight and
+/// log-likelihood, normalised with log-sum-exp (stable for log-likelihoods of any size).
+/// Components with a log weight of `-inf` get probability 0; an empty input gives an
+/// empty output.
+pub fn posterior_probabilities(log_weights: &[f64], log_likelihoods: &[f64]) -> Vec<f64> {
+    let joint: Vec<f64> = log_weights
+        .iter()
+        .zip(log_likelihoods)
+        .map(|(w, l)| w + l)
+        .collect();
+    let max = joint.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !max.is_finite() {
+        return vec![1.0 / joint.len().max(1) as f64; joint.len()];
+    }
+    let sum: f64 = joint.iter().map(|j| (j - max).exp()).sum();
+    joint.iter().map(|j| (j - max).exp() / sum).collect()
+}
+
 /// The `n x P` observation matrix `H` (time-major rows, see the module docs).
 pub fn observation_matrix(traj: &Trajectory, obs: &Observed) -> DMatrix<f64> {
     let l = traj.basis.len();

@@ -20,6 +20,8 @@ pub mod trajectory;
 
 pub use basis::Basis;
 pub use condition::{condition_batch, condition_recursive, ConditionError, Gaussian, Observed};
-pub use condition::{log_likelihood_exact, log_likelihood_per_step, Evidence, Precomputed};
+pub use condition::{
+    log_likelihood_exact, log_likelihood_per_step, posterior_probabilities, Evidence, Precomputed,
+};
 pub use regression::Ridge;
 pub use trajectory::{pose_to_state, state_to_pose, Trajectory};

@@ -134,6 +134,24 @@ mod tests {
         assert_eq!(exp(&Vector3::zeros()), UnitQuaternion::identity());
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(128))]
+        #[test]
+        fn exp_inverts_log_for_any_rotation(
+            w in -1.0f64..1.0, x in -1.0f64..1.0, y in -1.0f64..1.0, z in -1.0f64..1.0,
+        ) {
+            let q = Quaternion::new(w, x, y, z);
+            proptest::prop_assume!(q.norm() > 1e-3);
+            let q = UnitQuaternion::from_quaternion(q);
+            let r = log(&q);
+            proptest::prop_assert!(r.norm() <= std::f64::consts::FRAC_PI_2 + 1e-12);
+            proptest::prop_assert!(exp(&r).angle_to(&q) < 1e-9);
+            // the unflipped log of the far hemisphere inverts too
+            let far = log_raw(&-*q.quaternion());
+            proptest::prop_assert!(exp(&far).angle_to(&q) < 1e-9);
+        }
+    }
+
     #[test]
     fn continuity_across_s_zero() {
         // rotation about x sweeping through 180 degrees: the study's rule jumps there

@@ -65,6 +65,25 @@ impl Trajectory {
         phi * wm
     }
 
+    /// Standard deviation of every DoF at many phases (`T x D`): the square roots of the
+    /// diagonal of `Phi(z) cov Phi(z)^T + Sigma_y`. For a conditioned component this does
+    /// not depend on the drawing (`Sigma+` does not), so it can be computed once per
+    /// component, sample count and output phases.
+    pub fn std_path(&self, cov: &DMatrix<f64>, sigma_y: &[f64], phases: &[f64]) -> DMatrix<f64> {
+        let l = self.basis.len();
+        let phi = self.basis.matrix(phases); // T x L
+        let mut out = DMatrix::zeros(phases.len(), self.dofs);
+        for d in 0..self.dofs {
+            let block = cov.view((d * l, d * l), (l, l));
+            let ps = &phi * block; // T x L
+            for t in 0..phases.len() {
+                let v = ps.row(t).dot(&phi.row(t)) + sigma_y.get(d).copied().unwrap_or(0.0);
+                out[(t, d)] = v.max(0.0).sqrt();
+            }
+        }
+        out
+    }
+
     /// Mean and covariance of the state at phase `z` under `N(mean, cov)` of the weights,
     /// plus the state noise `sigma_y` (per-DoF variances, added on the diagonal).
     pub fn distribution(
@@ -152,7 +171,11 @@ mod tests {
         assert!((m - &big * &mean).amax() < 1e-12);
         let dense = &big * &cov * big.transpose()
             + DMatrix::from_diagonal(&DVector::from_vec(vec![0.01, 0.02, 0.03]));
-        assert!((c - dense).amax() < 1e-12);
+        assert!((&c - dense).amax() < 1e-12);
+        let std = traj.std_path(&cov, &[0.01, 0.02, 0.03], &[z]);
+        for d in 0..3 {
+            assert!((std[(0, d)] - c[(d, d)].sqrt()).abs() < 1e-12);
+        }
         let states = traj.states(&mean, &[z, 0.9]);
         assert!((states.row(0).transpose() - traj.state(&mean, z)).amax() < 1e-12);
     }
