@@ -11,11 +11,11 @@
 //! itself). Both sides run the same formulas in IEEE double precision, so the only
 //! differences are summation order and LAPACK vs nalgebra's Cholesky/triangular solve;
 //! these errors are of order `eps * cond`. The largest difference observed over all
-//! fixtures is below 1e-13 (the 120-dimensional and the 55-iteration cases), so
-//! `RTOL = 1e-10` leaves a margin of about 1000 for other platforms and BLAS builds of
-//! numpy while still catching any change of formula, prior or iteration count (those
-//! move outputs by 1e-4 or more). The iteration counts and the convergence flag must be
-//! identical, and so must the predicted labels. The iteration counts and the convergence flag must be identical.
+//! fixtures is about 2e-13 (the 55-iteration case; the 120-dimensional ones stay below
+//! 1e-13), so `RTOL = 1e-10` leaves a margin of about 500 for other platforms and BLAS
+//! builds of numpy while still catching any change of formula, prior or iteration count
+//! (those move outputs by 1e-4 or more). The iteration counts, the convergence flag and
+//! the predicted labels must be identical.
 
 use std::path::Path;
 

@@ -51,7 +51,6 @@ pub(crate) fn m_step(
     prior_type: WeightConcentrationPriorType,
     reg_covar: f64,
 ) -> Result<State, MixtureError> {
-    let d = x.ncols();
     let suff = estimate_gaussian_parameters(x, resp, reg_covar);
     let k = suff.nk.len();
     let nk = &suff.nk;
@@ -94,9 +93,10 @@ pub(crate) fn m_step(
         let diff = &suff.xk[j] - &priors.mean_prior;
         let shrink = nk[j] * beta0 / mean_precision[j];
         let mut cov = &priors.covariance_prior + &suff.sk[j] * nk[j];
-        for c in 0..d {
-            for r in 0..d {
-                cov[(r, c)] += shrink * (diff[r] * diff[c]);
+        for (c, mut col) in cov.column_iter_mut().enumerate() {
+            let dc = diff[c];
+            for (v, dr) in col.iter_mut().zip(diff.iter()) {
+                *v += shrink * (dr * dc);
             }
         }
         cov /= degrees_of_freedom[j];

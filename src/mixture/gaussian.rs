@@ -29,22 +29,28 @@ pub(crate) fn estimate_gaussian_parameters(
         .column_iter()
         .map(|c| c.sum() + 10.0 * f64::EPSILON)
         .collect();
-    // resp^T X, one row per component.
-    let rx = resp.tr_mul(x);
+    // resp^T X, one row per component. (An explicit transpose lets nalgebra use its
+    // blocked matrixmultiply kernel; `tr_mul` is a loop of dot products, 3x slower here.)
+    let rx = resp.transpose() * x;
     let xk: Vec<DVector<f64>> = (0..k).map(|j| rx.row(j).transpose() / nk[j]).collect();
+    // Samples with a responsibility of exactly zero add exactly zero to a component's
+    // scatter matrix, so only the others are gathered: with (near) hard assignments this
+    // cuts the dominant cost from K N D^2 to about N D^2 without changing a bit.
     let mut sk = Vec::with_capacity(k);
-    let mut diff = DMatrix::<f64>::zeros(n, d);
-    let mut weighted = DMatrix::<f64>::zeros(n, d);
     for j in 0..k {
+        let rows: Vec<usize> = (0..n).filter(|&r| resp[(r, j)] != 0.0).collect();
+        let m = rows.len();
+        let mut diff = DMatrix::<f64>::zeros(m, d);
+        let mut weighted = DMatrix::<f64>::zeros(m, d);
         for c in 0..d {
-            let m = xk[j][c];
-            for r in 0..n {
-                let v = x[(r, c)] - m;
-                diff[(r, c)] = v;
-                weighted[(r, c)] = resp[(r, j)] * v;
+            let mean = xk[j][c];
+            for (i, &r) in rows.iter().enumerate() {
+                let v = x[(r, c)] - mean;
+                diff[(i, c)] = v;
+                weighted[(i, c)] = resp[(r, j)] * v;
             }
         }
-        let mut cov = weighted.tr_mul(&diff) / nk[j];
+        let mut cov = weighted.transpose() * &diff / nk[j];
         for i in 0..d {
             cov[(i, i)] += reg_covar;
         }
@@ -59,18 +65,37 @@ pub(crate) fn precision_cholesky(
     cov: &DMatrix<f64>,
     component: usize,
 ) -> Result<DMatrix<f64>, MixtureError> {
-    let d = cov.nrows();
     let ill = || MixtureError::IllDefinedCovariance { component };
     let chol = cov.clone().cholesky().ok_or_else(ill)?;
-    let l = chol.l();
-    let inv = l
-        .solve_lower_triangular(&DMatrix::identity(d, d))
-        .ok_or_else(ill)?;
-    let p = inv.transpose();
+    let p = lower_triangular_inverse(&chol.l()).transpose();
     if p.iter().any(|v| !v.is_finite()) {
         return Err(ill());
     }
     Ok(p)
+}
+
+/// The inverse of a lower-triangular matrix with a non-zero diagonal, by column-oriented
+/// forward substitution against the identity that skips the known zeros (a sixth of the
+/// work of a general triangular solve with `d` right-hand sides).
+fn lower_triangular_inverse(l: &DMatrix<f64>) -> DMatrix<f64> {
+    let d = l.nrows();
+    let mut inv = DMatrix::<f64>::zeros(d, d);
+    let ls = l.as_slice();
+    for j in 0..d {
+        let col = &mut inv.as_mut_slice()[j * d..(j + 1) * d];
+        col[j] = 1.0;
+        for k in j..d {
+            let xk = col[k] / ls[k * d + k];
+            col[k] = xk;
+            if xk != 0.0 {
+                let lcol = &ls[k * d + k + 1..(k + 1) * d];
+                for (c, l) in col[k + 1..].iter_mut().zip(lcol) {
+                    *c -= l * xk;
+                }
+            }
+        }
+    }
+    inv
 }
 
 /// sklearn's `_compute_log_det_cholesky` for one full matrix: the sum of the logs of the

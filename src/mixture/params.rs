@@ -270,7 +270,7 @@ impl BgmmParams {
                 for mut row in c.row_iter_mut() {
                     row -= mean.transpose();
                 }
-                c.tr_mul(&c) / (n as f64 - 1.0)
+                c.transpose() * &c / (n as f64 - 1.0)
             }
             Some(c) => {
                 check_spd(c, d)?;
