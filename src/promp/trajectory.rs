@@ -116,6 +116,14 @@ impl Trajectory {
     /// 0 is the wood surface in the local frame) first crosses below zero, and where it
     /// last comes back up. Evaluated at `samples` evenly spaced phases with the crossings
     /// interpolated linearly; `None` if it never goes below the surface and back.
+    ///
+    /// For a library learned from prepared demonstrations, prefer the aligned mean cut
+    /// phases ([`crate::demos::Prepared::cut_start`], `cut_end`): every demonstration's
+    /// cut lies exactly there, so every component's does. The zero crossing of a mean
+    /// trajectory is ill-defined when carvers skim the surface before entering (the
+    /// synthetic set's mean height hovers within 0.03 mm of zero for 6% of the phase) and
+    /// then lands early, which misplaces the drawn observations (see
+    /// `docs/skills/promp.md`, "Measured").
     pub fn cut_phases(&self, w: &DVector<f64>, samples: usize) -> Option<(f64, f64)> {
         let zs = super::basis::even_phases(samples.max(2));
         let states = self.states(w, &zs);
