@@ -8,7 +8,7 @@
 use super::{Error, Issue};
 use crate::diag::{codes, Diagnostic};
 use crate::span::Span;
-use crate::syntax::lexer::Token;
+use crate::syntax::lexer::{Token, KEYWORDS};
 use chumsky::error::{RichPattern, RichReason};
 
 /// Converts parser errors to diagnostics, in source order, one per location.
@@ -174,6 +174,14 @@ fn expected_found(
     .with_primary_label(format!("unexpected {found_text}"));
     if let Some(ctx) = context(err) {
         d = d.with_note(format!("while parsing a {ctx}"));
+    }
+    if let Some(t) = found {
+        let word = t.to_string();
+        if shown.iter().any(|n| n == "name") && KEYWORDS.contains(&word.as_str()) {
+            d = d.with_help(format!(
+                "`{word}` is a keyword and cannot be a name; choose another, e.g. `{word}_`"
+            ));
+        }
     }
     d
 }

@@ -38,15 +38,18 @@ pub(super) fn expr<'a>() -> impl Parser<'a, In<'a>, Expr, Ex<'a>> + Clone {
             .allow_trailing()
             .collect::<Vec<_>>();
 
-        let call = ident()
+        // A name, or a built-in call when `(` follows.
+        let name_or_call = ident()
             .then(
                 items
                     .clone()
-                    .delimited_by(just(Token::LParen), just(Token::RParen)),
+                    .delimited_by(just(Token::LParen), just(Token::RParen))
+                    .or_not(),
             )
-            .map(|(func, args)| ExprKind::Call { func, args });
-
-        let var = select! { Token::Ident(s) => ExprKind::Var(s.to_string()) };
+            .map(|(func, args)| match args {
+                Some(args) => ExprKind::Call { func, args },
+                None => ExprKind::Var(func.node),
+            });
 
         // `(e)` groups, `(a, b)` and `(a,)` are tuples.
         let paren = just(Token::LParen)
@@ -67,7 +70,7 @@ pub(super) fn expr<'a>() -> impl Parser<'a, In<'a>, Expr, Ex<'a>> + Clone {
             .delimited_by(just(Token::LBracket), just(Token::RBracket))
             .map(ExprKind::List);
 
-        let atom = choice((literal, call, var, paren, list))
+        let atom = choice((name_or_call, literal, paren, list))
             .spanned()
             .labelled("expression")
             .recover_with(via_parser(nested_delimiters(

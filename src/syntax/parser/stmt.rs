@@ -233,19 +233,21 @@ pub(super) fn statement<'a>() -> impl Parser<'a, In<'a>, Stmt, Ex<'a>> + Clone {
 
         let cut = cut(expr.clone());
 
+        // Most frequent statements first: every alternative tried before the one that
+        // matches costs an error record.
         choice((
-            units,
-            skills,
-            settings,
-            use_,
+            cut,
+            call,
             let_,
             for_,
             if_,
-            pattern,
             transform,
-            cut,
-            call,
+            pattern,
             block.map(StmtKind::Block),
+            settings,
+            units,
+            skills,
+            use_,
             stray_else(),
             unknown_statement(),
         ))
