@@ -127,6 +127,10 @@ def cases():
     y6[3::11] = 5
     out.append(("promp_like_n124_d120_k6", x, y6, dict(n_components=6)))
 
+    x, y = blobs(rng, [[0, 0], [5, 1]], [1.0, 0.8], [25, 20])
+    y = np.where(y == 1, 3, 0)
+    out.append(("unused_labels_start_from_prior", x, y, dict(n_components=4)))
+
     x, y = blobs(rng, [[0, 0, 0, 0], [4, 0, 0, 1]], [1.0, 0.6], [30, 30])
     out.append(
         (
