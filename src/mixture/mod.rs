@@ -11,6 +11,7 @@
 //!
 //! Data are `nalgebra::DMatrix<f64>` with one sample per row.
 
+pub mod args;
 pub mod bgmm;
 mod gaussian;
 pub mod kmeans;
@@ -18,6 +19,7 @@ mod model;
 pub mod params;
 pub mod special;
 
+pub use args::BgmmArgs;
 pub use bgmm::WeightConcentration;
 pub use model::BayesianGaussianMixture;
 pub use params::{BgmmParams, InitParams, Priors, WeightConcentrationPriorType};
