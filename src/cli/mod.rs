@@ -7,13 +7,20 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod check;
+pub mod cuts;
 pub mod output;
 
 /// carvec: compile hand-written carving programs into robot tool paths shaped by
 /// learned human carving skill.
 #[derive(Debug, Parser)]
 #[command(name = "carvec", version, about, long_about = None)]
-#[command(after_help = "Examples:\n  carvec check examples/rope.carve\n\nDocs: docs/README.md")]
+#[command(after_help = "Examples:\n  \
+    carvec check examples/rope.carve                       report errors and warnings\n  \
+    carvec check examples/rope.carve --message-format json one JSON diagnostic per line\n  \
+    carvec cuts examples/rope.carve                        table of the lowered cuts\n  \
+    carvec cuts examples/rope.carve --json                 the drawing with sampled observations\n\n\
+    Docs: docs/README.md")]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -22,11 +29,20 @@ pub struct Cli {
 
 /// Subcommands.
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// Parse and evaluate a program and report its diagnostics (exit 1 on errors).
+    /// Example: `carvec check rope.carve`
+    Check(check::CheckArgs),
+    /// Print the lowered cuts of a program as a table, or the drawing as JSON.
+    /// Example: `carvec cuts rope.carve --json`
+    Cuts(cuts::CutsArgs),
+}
 
 /// Parses the command line, runs it and returns the process exit code.
-#[allow(unreachable_code, unused_variables)]
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {}
+    match cli.command {
+        Command::Check(args) => check::run(args),
+        Command::Cuts(args) => cuts::run(args),
+    }
 }

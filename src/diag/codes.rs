@@ -49,15 +49,54 @@ codes! {
     // -- end of lexing and parsing (syntax) --
 
     // Names, types and units (eval).
+    UNKNOWN_VARIABLE = "E0201", "a name that is not a variable in scope";
+    UNKNOWN_PATTERN = "E0202", "a call of a pattern that is not defined or imported";
+    UNKNOWN_FUNCTION = "E0203", "a call of a built-in function that does not exist";
+    DIMENSION_MISMATCH = "E0204", "two operands whose dimensions do not combine";
+    WRONG_DIMENSION = "E0205", "a value of the wrong dimension where a unit is expected";
+    WRONG_TYPE = "E0206", "a value of the wrong kind (number, point, boolean, string, list)";
+    FUNCTION_ARITY = "E0207", "a built-in function called with the wrong number of arguments";
+    UNKNOWN_PARAMETER = "E0208", "a pattern call naming a parameter the pattern does not have";
+    MISSING_ARGUMENT = "E0209", "a pattern call leaving out a parameter without a default";
+    DUPLICATE_ARGUMENT = "E0210", "a pattern argument given twice, or too many positional ones";
+    DUPLICATE_PATTERN = "E0211", "two patterns with the same name in one file";
+    UNKNOWN_FIELD = "E0212", "a point component that does not exist";
     // -- end of names, types and units --
 
     // Geometry and evaluation (eval, geom).
+    ARC_RADIUS_TOO_SMALL = "E0301", "an arc through two points whose radius is less than half the chord";
+    ZERO_LENGTH_LINE = "E0302", "a line whose start and end are the same point";
+    POLYLINE_TOO_SHORT = "E0303", "a polyline with fewer than two points";
+    ZERO_LENGTH_SEGMENT = "E0304", "a polyline with two equal consecutive points";
+    DIVISION_BY_ZERO = "E0305", "a division or remainder by zero";
+    NOT_FINITE = "E0306", "a result that is not a finite number";
+    BAD_STEP = "E0307", "a loop step that is zero or points away from the end";
+    DEGENERATE_ARC = "E0308", "an arc with no radius or no sweep";
+    DEGENERATE_TRANSFORM = "E0309", "a scale by zero, which collapses the drawing";
+    UNEVEN_ARC_SCALE = "E0310", "an arc inside an uneven `scale`, which would not stay circular";
     // -- end of geometry and evaluation --
 
     // Program settings and includes (eval).
+    HEADER_NOT_TOP_LEVEL = "E0401", "a header statement inside a block or in a used file";
+    HEADER_TWICE = "E0402", "a header statement given twice";
+    UNKNOWN_SETTING = "E0403", "a setting or override name that does not exist";
+    OUT_OF_RANGE = "E0404", "a setting or override value outside its valid range";
+    SETTING_TWICE = "E0405", "a setting or override given twice in one statement";
+    UNITS_TOO_LATE = "E0406", "`units` after a plain number was already taken as a length";
+    MODULE_NOT_FOUND = "E0407", "a `use` of a file or standard module that does not exist";
+    INCLUDE_CYCLE = "E0408", "files that `use` each other in a cycle";
+    NAME_NOT_IN_MODULE = "E0409", "a `use` naming a pattern the module does not define";
+    NOT_ALLOWED_IN_MODULE = "E0410", "a statement other than `use`, `let` or `pattern` in a used file";
+    UNREADABLE_FILE = "E0411", "a source file that cannot be read";
+    SKILLS_NOT_FOUND = "E0412", "a `skills` file that does not exist";
     // -- end of settings and includes --
 
     // Limits against runaway programs (eval).
+    TOO_MANY_CUTS = "E0501", "a program producing more cuts than the limit";
+    TOO_MANY_ITERATIONS = "E0502", "loops running more iterations in total than the limit";
+    RECURSION_TOO_DEEP = "E0503", "pattern calls nested deeper than the limit";
+    INCLUDE_TOO_DEEP = "E0504", "`use` chains nested deeper than the limit";
+    TOO_MANY_CALLS = "E0505", "more pattern calls in total than the limit";
     // -- end of limits --
 
     // Skill libraries and demonstrations (library, demos).
@@ -67,5 +106,8 @@ codes! {
     // -- end of compile checks --
 
     // Warnings.
+    UNUSED_VARIABLE = "W0201", "a `let` variable that is never used";
+    UNUSED_PARAMETER = "W0202", "a pattern parameter that its body never uses";
+    SHADOWED_PATTERN = "W0203", "a pattern that hides an imported pattern of the same name";
     // -- end of warnings --
 }

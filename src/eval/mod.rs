@@ -1,1 +1,123 @@
 //! Evaluation: from the AST to a [`crate::drawing::Drawing`].
+//!
+//! The evaluator walks the program once, in order: header statements fill the
+//! settings, `let`/`for`/`if` and pattern calls run, transform blocks stack their maps,
+//! and every `cut` adds a curve in workpiece coordinates with its overrides, the span of
+//! its statement and the pattern calls that led to it. Files are loaded first (patterns
+//! hoisted, `use` resolved, see [`include`]). Problems become diagnostics, never panics:
+//! a failing statement is skipped and reported once, statements holding parse errors are
+//! skipped silently, and runaway programs stop at the limits of [`limits`].
+//!
+//! Entry points: [`evaluate_path`] for a file on disk and [`evaluate_source`] for text
+//! (the language server's case). Both return an [`Evaluated`] whose `drawing` is
+//! `Some` exactly when there are no errors.
+
+mod builtins;
+mod context;
+mod cut;
+mod expect;
+mod expr;
+mod header;
+mod include;
+pub mod limits;
+mod pattern;
+mod scope;
+pub mod settings;
+mod stmt;
+mod transform;
+pub mod value;
+
+pub use builtins::BUILTINS;
+pub use limits::EvalLimits;
+
+use crate::diag::{codes, has_errors, Diagnostic, Severity};
+use crate::drawing::Drawing;
+use crate::span::{SourceFile, SourceMap};
+use context::Ctx;
+use scope::BindKind;
+use std::path::{Path, PathBuf};
+
+/// The outcome of evaluating a program.
+#[derive(Debug, Clone)]
+pub struct Evaluated {
+    /// Every file that was loaded (the main file has id 0).
+    pub sources: SourceMap,
+    /// The drawing, if there were no errors.
+    pub drawing: Option<Drawing>,
+    /// Errors and warnings of all stages so far, in the order found.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Evaluated {
+    /// True if any diagnostic is an error.
+    pub fn has_errors(&self) -> bool {
+        has_errors(&self.diagnostics)
+    }
+}
+
+/// Reads and evaluates the file at `path`; `use` paths are relative to it.
+pub fn evaluate_path(path: &Path) -> Evaluated {
+    let name = path.display().to_string();
+    match std::fs::read(path) {
+        Ok(bytes) => match String::from_utf8(bytes) {
+            Ok(text) => {
+                let file = SourceFile::new(name, Some(path.to_path_buf()), text);
+                let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+                evaluate_file(file, dir, EvalLimits::default())
+            }
+            Err(e) => unreadable(name, format!("it is not UTF-8 text (invalid byte at {})", e.utf8_error().valid_up_to())),
+        },
+        Err(e) => unreadable(name, e.to_string()),
+    }
+}
+
+fn unreadable(name: String, why: String) -> Evaluated {
+    let mut sources = SourceMap::new();
+    let id = sources.add(SourceFile::new(name.clone(), None, ""));
+    let d = Diagnostic::error(codes::UNREADABLE_FILE, crate::span::Span::new(id, 0..0), format!("cannot read `{name}`"))
+        .with_note(why);
+    Evaluated { sources, drawing: None, diagnostics: vec![d] }
+}
+
+/// Evaluates `text` named `name`; `use` paths are relative to `base_dir` (default: the
+/// current directory).
+pub fn evaluate_source(name: &str, text: &str, base_dir: Option<&Path>) -> Evaluated {
+    let file = SourceFile::new(name, None, text);
+    let dir = base_dir.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
+    evaluate_file(file, dir, EvalLimits::default())
+}
+
+/// Evaluates a loaded file with explicit limits.
+pub fn evaluate_file(file: SourceFile, base_dir: PathBuf, limits: EvalLimits) -> Evaluated {
+    let mut sources = SourceMap::new();
+    let main = sources.add(file);
+    let mut ctx = Ctx::new(sources, main, base_dir, limits);
+    ctx.loading.push((main, None));
+    if let Ok(program) = ctx.load(main, true) {
+        ctx.file = main;
+        let _ = ctx.exec_stmts(&program.items);
+    }
+    ctx.loading.pop();
+    let (settings, cuts) = ctx.finish_settings();
+    if !has_errors(&ctx.diags) {
+        warn_unused(&mut ctx);
+    }
+    let drawing = (!has_errors(&ctx.diags)).then(|| Drawing { settings, cuts });
+    let mut diagnostics = ctx.diags;
+    // Stable order: by file, then position; errors before warnings at one place.
+    diagnostics.sort_by_key(|d| (d.span.file, d.span.start, d.span.end, d.severity != Severity::Error));
+    Evaluated { sources: ctx.sources, drawing, diagnostics }
+}
+
+fn warn_unused(ctx: &mut Ctx) {
+    let unused: Vec<_> = ctx.scopes.unused().map(|(s, n, k)| (s, n.to_string(), k)).collect();
+    for (span, name, kind) in unused {
+        let (code, what) = match kind {
+            BindKind::Param => (codes::UNUSED_PARAMETER, "parameter"),
+            _ => (codes::UNUSED_VARIABLE, "variable"),
+        };
+        let d = Diagnostic::warning(code, span, format!("unused {what} `{name}`"))
+            .with_help(format!("remove it, or name it `_{name}` to keep it"));
+        ctx.diags.push(d);
+    }
+}

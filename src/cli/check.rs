@@ -1,0 +1,78 @@
+//! `carvec check FILE`: parse and evaluate a program and report its diagnostics.
+//!
+//! Diagnostics go to stderr rendered with ariadne (colour only on a terminal), or to
+//! stdout as one JSON object per line with `--message-format json`. Exit code 0 when
+//! the program has no errors (warnings are fine), 1 when it has, 2 when the file
+//! cannot be read.
+
+use crate::diag::{json, render};
+use crate::eval::{evaluate_path, Evaluated};
+use clap::{Args, ValueEnum};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// How diagnostics are printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum MessageFormat {
+    /// Rendered for people, on stderr.
+    #[default]
+    Human,
+    /// One JSON object per line, on stdout.
+    Json,
+}
+
+/// Arguments of `carvec check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The `.carve` program to check.
+    pub file: PathBuf,
+    /// How to print diagnostics.
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    pub message_format: MessageFormat,
+}
+
+/// Evaluates `file`, or prints why it cannot be read (then the exit code is 2).
+pub fn load(file: &Path) -> Result<Evaluated, ExitCode> {
+    if let Err(e) = std::fs::metadata(file).and_then(|m| {
+        if m.is_file() {
+            Ok(())
+        } else {
+            Err(std::io::Error::other("not a file"))
+        }
+    }) {
+        eprintln!("error: cannot read `{}`: {e}", file.display());
+        return Err(ExitCode::from(2));
+    }
+    Ok(evaluate_path(file))
+}
+
+/// Prints the diagnostics of `ev` in `format`.
+pub fn print_diagnostics(ev: &Evaluated, format: MessageFormat) {
+    match format {
+        MessageFormat::Human => {
+            let color = std::io::stderr().is_terminal();
+            let text = render::render_all(&ev.diagnostics, &ev.sources, render::RenderOptions { color });
+            eprint!("{text}");
+        }
+        MessageFormat::Json => print!("{}", json::render_lines(&ev.diagnostics, &ev.sources)),
+    }
+}
+
+/// Runs `carvec check`.
+pub fn run(args: CheckArgs) -> ExitCode {
+    let ev = match load(&args.file) {
+        Ok(ev) => ev,
+        Err(code) => return code,
+    };
+    print_diagnostics(&ev, args.message_format);
+    if ev.has_errors() {
+        ExitCode::from(1)
+    } else {
+        if args.message_format == MessageFormat::Human {
+            let n = ev.drawing.as_ref().map_or(0, |d| d.cuts.len());
+            eprintln!("{}: ok, {n} cut{}", args.file.display(), if n == 1 { "" } else { "s" });
+        }
+        ExitCode::SUCCESS
+    }
+}

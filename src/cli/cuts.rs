@@ -1,0 +1,130 @@
+//! `carvec cuts FILE`: the lowered cuts of a program, as a table or as JSON.
+//!
+//! The table shows, per cut: its index, source line, kind, start and end (mm, workpiece
+//! coordinates), length (mm), sweep of an arc (deg), resolved overrides and the pattern
+//! call chain. `--json` prints the whole drawing (settings and cuts, SI units) with each
+//! cut's observations sampled at equal arc length and its local frame.
+
+use super::check::{load, print_diagnostics, MessageFormat};
+use crate::drawing::{Cut, Drawing};
+use crate::geom::Curve;
+use crate::span::SourceMap;
+use clap::Args;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `carvec cuts`.
+#[derive(Debug, Args)]
+pub struct CutsArgs {
+    /// The `.carve` program.
+    pub file: PathBuf,
+    /// Print the whole drawing as JSON (SI units: metres, radians, m/s) instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `carvec cuts`.
+pub fn run(args: CutsArgs) -> ExitCode {
+    let ev = match load(&args.file) {
+        Ok(ev) => ev,
+        Err(code) => return code,
+    };
+    print_diagnostics(&ev, MessageFormat::Human);
+    let Some(drawing) = &ev.drawing else {
+        return ExitCode::from(1);
+    };
+    if args.json {
+        match drawing_json(drawing) {
+            Ok(text) => println!("{text}"),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    } else {
+        print!("{}", table(drawing, &ev.sources));
+    }
+    ExitCode::SUCCESS
+}
+
+fn mm(v: f64) -> String {
+    let s = format!("{:.3}", v * 1e3);
+    if s == "-0.000" { "0.000".into() } else { s }
+}
+
+fn point_mm(p: [f64; 2]) -> String {
+    format!("({}, {})", mm(p[0]), mm(p[1]))
+}
+
+/// The kind, start, end, length and sweep of a curve.
+fn summary(c: &Curve) -> (&'static str, [f64; 2], [f64; 2], f64, Option<f64>) {
+    match c {
+        Curve::Line { from, to } => ("line", *from, *to, dist(*from, *to), None),
+        Curve::Arc { center, radius, start, sweep } => {
+            let at = |a: f64| [center[0] + radius * a.cos(), center[1] + radius * a.sin()];
+            ("arc", at(*start), at(start + sweep), radius * sweep.abs(), Some(*sweep))
+        }
+        Curve::Polyline { points } => {
+            let l = points.windows(2).map(|w| dist(w[0], w[1])).sum();
+            ("polyline", points[0], *points.last().expect("two points or more"), l, None)
+        }
+    }
+}
+
+fn dist(p: [f64; 2], q: [f64; 2]) -> f64 {
+    (q[0] - p[0]).hypot(q[1] - p[1])
+}
+
+/// The table of cuts, one row per cut, columns aligned.
+pub fn table(d: &Drawing, sources: &SourceMap) -> String {
+    let header = [
+        "#", "line", "kind", "start (mm)", "end (mm)", "length mm", "sweep deg", "plane mm", "tilt deg", "skill",
+        "samples", "patterns",
+    ];
+    let mut rows: Vec<Vec<String>> = vec![header.iter().map(|s| s.to_string()).collect()];
+    for (i, c) in d.cuts.iter().enumerate() {
+        rows.push(row(i, c, sources));
+    }
+    let widths: Vec<usize> = (0..header.len())
+        .map(|k| rows.iter().map(|r| r[k].chars().count()).max().unwrap_or(0))
+        .collect();
+    let mut out = String::new();
+    for r in &rows {
+        let mut line = String::new();
+        for (k, cell) in r.iter().enumerate() {
+            let _ = write!(line, "{cell:<w$}  ", w = widths[k]);
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    let _ = writeln!(out, "{} cut{}", d.cuts.len(), if d.cuts.len() == 1 { "" } else { "s" });
+    out
+}
+
+fn row(i: usize, c: &Cut, sources: &SourceMap) -> Vec<String> {
+    let (kind, start, end, length, sweep) = summary(&c.curve);
+    let file = sources.get(c.span.file);
+    let (line, _) = file.line_col(c.span.start as usize);
+    let o = &c.overrides;
+    let chain: Vec<&str> = c.call_chain.iter().map(|f| f.pattern.as_str()).collect();
+    vec![
+        i.to_string(),
+        format!("{}:{}", file.name, line + 1),
+        kind.to_string(),
+        point_mm(start),
+        point_mm(end),
+        mm(length),
+        sweep.map(|s| format!("{:.2}", s.to_degrees())).unwrap_or_else(|| "-".into()),
+        mm(o.plane_offset),
+        format!("{:.2}", o.tool_tilt.to_degrees()),
+        o.skill.clone().unwrap_or_else(|| "auto".into()),
+        o.samples.to_string(),
+        if chain.is_empty() { "-".into() } else { chain.join(" > ") },
+    ]
+}
+
+/// The drawing as pretty JSON.
+pub fn drawing_json(d: &Drawing) -> Result<String, String> {
+    serde_json::to_string_pretty(d).map_err(|e| format!("cannot write the drawing as JSON: {e}"))
+}

@@ -1,0 +1,165 @@
+//! The state of one evaluation and how it reports problems.
+//!
+//! [`Ctx`] holds the loaded files, the scopes, the header being collected, the cuts
+//! drawn so far, the transform stack and the pattern call chain. Every failure goes
+//! through [`Ctx::report`], which attaches the call chain, suppresses repeats of the
+//! same problem at the same place (a loop would otherwise print it once per iteration)
+//! and returns [`Stop::Skip`], so the statement holding the mistake is dropped and
+//! evaluation goes on with the next one.
+
+use super::include::Module;
+use super::limits::{Counters, EvalLimits};
+use super::scope::Scopes;
+use super::settings::Header;
+use super::transform::TransformStack;
+use crate::diag::{Code, Diagnostic};
+use crate::drawing::CallFrame;
+use crate::geom::Curve;
+use crate::span::{FileId, SourceMap, Span};
+use crate::units::Unit;
+use std::collections::{HashMap, HashSet};
+use std::path::PathBuf;
+
+/// Why evaluation of a statement stopped early.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stop {
+    /// A problem was reported (or an error node met); skip this statement, go on.
+    Skip,
+    /// A limit was hit; stop the whole evaluation.
+    Abort,
+}
+
+/// The result type of evaluation steps.
+pub type R<T> = Result<T, Stop>;
+
+/// A value given for an override, with where it was written.
+#[derive(Debug, Clone, Default)]
+pub struct GivenOverrides {
+    /// `plane_offset` (m) and its span.
+    pub plane_offset: Option<(f64, Span)>,
+    /// `tool_tilt` (rad) and its span.
+    pub tool_tilt: Option<(f64, Span)>,
+    /// `skill` and its span.
+    pub skill: Option<(String, Span)>,
+    /// `samples` and its span.
+    pub samples: Option<(usize, Span)>,
+    /// `speed` (m/s) and its span.
+    pub speed: Option<(f64, Span)>,
+}
+
+/// A cut as drawn, before the program defaults are applied.
+#[derive(Debug, Clone)]
+pub struct PendingCut {
+    /// Curve in workpiece coordinates.
+    pub curve: Curve,
+    /// The `with` overrides.
+    pub given: GivenOverrides,
+    /// The `cut` statement.
+    pub span: Span,
+    /// Pattern calls, outermost first.
+    pub chain: Vec<CallFrame>,
+}
+
+/// Everything one evaluation works with.
+pub struct Ctx {
+    /// Every loaded file.
+    pub sources: SourceMap,
+    /// Diagnostics so far.
+    pub diags: Vec<Diagnostic>,
+    reported: HashSet<(&'static str, Span)>,
+    /// The length unit of plain numbers.
+    pub units: Unit,
+    /// Where a plain number was first taken as a length (for `units` placed too late).
+    pub first_length: Option<Span>,
+    /// Budgets.
+    pub limits: EvalLimits,
+    /// Budget use.
+    pub counts: Counters,
+    /// Loaded modules by file.
+    pub modules: HashMap<FileId, Module>,
+    /// Modules by resolved identity (canonical path or `std/name`).
+    pub module_ids: HashMap<PathBuf, FileId>,
+    /// The file whose code runs now.
+    pub file: FileId,
+    /// The main file.
+    pub main: FileId,
+    /// Directory for resolving `use` paths of a file without a path on disk.
+    pub base_dir: PathBuf,
+    /// Local variables.
+    pub scopes: Scopes,
+    /// The header collected so far.
+    pub header: Header,
+    /// Cuts drawn so far.
+    pub cuts: Vec<PendingCut>,
+    /// Active transform blocks.
+    pub xf: TransformStack,
+    /// Active pattern calls, outermost first.
+    pub chain: Vec<CallFrame>,
+    /// Files being loaded, with the `use` that loads each (for cycles and depth).
+    pub loading: Vec<(FileId, Option<Span>)>,
+}
+
+impl Ctx {
+    /// A fresh context with `sources` (already holding the main file `main`).
+    pub fn new(sources: SourceMap, main: FileId, base_dir: PathBuf, limits: EvalLimits) -> Self {
+        Ctx {
+            sources,
+            diags: Vec::new(),
+            reported: HashSet::new(),
+            units: Unit::Mm,
+            first_length: None,
+            limits,
+            counts: Counters::default(),
+            modules: HashMap::new(),
+            module_ids: HashMap::new(),
+            file: main,
+            main,
+            base_dir,
+            scopes: Scopes::default(),
+            header: Header::default(),
+            cuts: Vec::new(),
+            xf: TransformStack::default(),
+            chain: Vec::new(),
+            loading: Vec::new(),
+        }
+    }
+
+    /// Records a diagnostic (once per code and span), adding where the active pattern
+    /// calls came from, and returns [`Stop::Skip`].
+    pub fn report(&mut self, mut d: Diagnostic) -> Stop {
+        if !self.reported.insert((d.code.id, d.span)) {
+            return Stop::Skip;
+        }
+        const SHOWN: usize = 3;
+        for frame in self.chain.iter().rev().take(SHOWN) {
+            d = d.with_label(frame.span, format!("in this call of `{}`", frame.pattern));
+        }
+        if self.chain.len() > SHOWN {
+            let outer: Vec<&str> = self.chain[..self.chain.len() - SHOWN]
+                .iter()
+                .map(|f| f.pattern.as_str())
+                .collect();
+            d = d.with_note(format!("called through {}", outer.join(" → ")));
+        }
+        self.diags.push(d);
+        Stop::Skip
+    }
+
+    /// Reports an error with `code` at `span`.
+    pub fn error(&mut self, code: Code, span: Span, message: impl Into<String>) -> Stop {
+        self.report(Diagnostic::error(code, span, message))
+    }
+
+    /// Reports a limit error and returns [`Stop::Abort`].
+    pub fn abort(&mut self, d: Diagnostic) -> Stop {
+        self.report(d);
+        Stop::Abort
+    }
+
+    /// Notes that a plain number at `span` was taken as a length.
+    pub fn note_length(&mut self, span: Span) {
+        if self.first_length.is_none() {
+            self.first_length = Some(span);
+        }
+    }
+}

@@ -1,0 +1,274 @@
+//! Header statements and the final settings of a program.
+//!
+//! [`Ctx::header_stmt`] checks where a header statement stands (top level of the main
+//! file, once each) and records its checked values. [`Ctx::finish_settings`] fills the
+//! defaults, checks the settings against each other (clearance below safe height,
+//! speeds within the arm's limit) and resolves every cut's overrides: the program's
+//! `set` defaults, then the cut's own `with`, each checked against `limits`.
+
+use super::context::{Ctx, GivenOverrides, R};
+use super::settings::*;
+use super::value::{fmt_number, Number};
+use crate::diag::{codes, Diagnostic};
+use crate::drawing::{Cut, Limits, Overrides, Settings, SkillsChoice, Tool, Travel, Workpiece};
+use crate::span::Span;
+use crate::syntax::ast::{NamedArg, Section, SkillsSource, StmtKind};
+use crate::units::{Dim, Unit};
+use std::collections::HashMap;
+
+impl Ctx {
+    /// True where header statements are allowed: the top level of the main file.
+    pub fn at_header_level(&self) -> bool {
+        self.file == self.main && self.scopes.at_top() && self.chain.is_empty()
+    }
+
+    fn once(&mut self, key: &'static str, span: Span) -> R<()> {
+        if let Some(first) = self.header.seen.get(key) {
+            let d = Diagnostic::error(codes::HEADER_TWICE, span, format!("`{key}` is given twice"))
+                .with_label(*first, "first given here")
+                .with_help("a program has at most one of each header statement; merge them");
+            return Err(self.report(d));
+        }
+        self.header.seen.insert(key, span);
+        Ok(())
+    }
+
+    /// Runs a header statement (`units`, `skills` or a settings section).
+    pub fn header_stmt(&mut self, stmt: &StmtKind, span: Span) -> R<()> {
+        let key = match stmt {
+            StmtKind::Units(_) => "units",
+            StmtKind::Skills(_) => "skills",
+            StmtKind::Settings { section, .. } => section_name(section.node),
+            _ => unreachable!("only header statements come here"),
+        };
+        if !self.at_header_level() {
+            let (msg, help) = if self.file != self.main {
+                ("only the main file", "move it to the program that uses this file")
+            } else {
+                ("only at the top level", "move it out of the block, to the top of the file")
+            };
+            let d = Diagnostic::error(
+                codes::HEADER_NOT_TOP_LEVEL,
+                span,
+                format!("`{key}` is allowed {msg}"),
+            )
+            .with_help(help);
+            return Err(self.report(d));
+        }
+        self.once(key, span)?;
+        match stmt {
+            StmtKind::Units(u) => self.units_stmt(u.node, u.span),
+            StmtKind::Skills(SkillsSource::Default) => Ok(()),
+            StmtKind::Skills(SkillsSource::File(path)) => {
+                let resolved = self.resolve_relative(&path.node);
+                if !resolved.is_file() {
+                    let d = Diagnostic::error(
+                        codes::SKILLS_NOT_FOUND,
+                        path.span,
+                        format!("cannot find the skill library `{}`", path.node),
+                    )
+                    .with_note(format!("looked for {}", resolved.display()))
+                    .with_help("give a path relative to this file, or write `skills default`");
+                    return Err(self.report(d));
+                }
+                self.header.skills = Some((resolved, path.span));
+                Ok(())
+            }
+            StmtKind::Settings { section, args } => self.section(section.node, args),
+            _ => unreachable!(),
+        }
+    }
+
+    fn units_stmt(&mut self, unit: Unit, span: Span) -> R<()> {
+        if !unit.is_length() {
+            let d = Diagnostic::error(
+                codes::WRONG_DIMENSION,
+                span,
+                format!("`units` takes a unit of length, found `{unit}`"),
+            )
+            .with_help("write `units mm`, `units cm`, `units m` or `units in`");
+            return Err(self.report(d));
+        }
+        if let Some(first) = self.first_length {
+            let d = Diagnostic::error(
+                codes::UNITS_TOO_LATE,
+                span,
+                "`units` comes after a plain number was already taken as a length",
+            )
+            .with_label(first, format!("this was taken in {}", self.units))
+            .with_help("put `units` at the top of the file");
+            return Err(self.report(d));
+        }
+        self.units = unit;
+        Ok(())
+    }
+
+    fn section(&mut self, section: Section, args: &[NamedArg]) -> R<()> {
+        let name = section_name(section);
+        let what = format!("`{name}`");
+        if section == Section::Set {
+            self.header.set = self.overrides(args, &what)?;
+            return Ok(());
+        }
+        let specs = section_specs(section);
+        let mut seen: HashMap<&str, Span> = HashMap::new();
+        for arg in args {
+            if let Some(first) = seen.get(arg.name.node.as_str()) {
+                let d = Diagnostic::error(
+                    codes::SETTING_TWICE,
+                    arg.name.span,
+                    format!("`{}` is given twice", arg.name.node),
+                )
+                .with_label(*first, "first given here");
+                self.report(d);
+                continue;
+            }
+            seen.insert(arg.name.node.as_str(), arg.name.span);
+            if let Ok((spec, val)) = self.setting(specs, &what, arg) {
+                self.header.values.insert((name, spec.name), (val, arg.value.span));
+            }
+        }
+        Ok(())
+    }
+
+    fn value_num(&self, section: &'static str, name: &'static str, default: f64) -> (f64, Option<Span>) {
+        match self.header.values.get(&(section, name)) {
+            Some((SetVal::Num(v), s)) => (*v, Some(*s)),
+            _ => (default, None),
+        }
+    }
+
+    fn point(&self, section: &'static str, name: &'static str) -> Option<Vec<f64>> {
+        match self.header.values.get(&(section, name)) {
+            Some((SetVal::Point(p), _)) => Some(p.clone()),
+            _ => None,
+        }
+    }
+
+    /// Reports `value` (at `span`) exceeding a limit; labels the limit if it was set.
+    fn over_limit(&mut self, what: &str, value: Number, limit: Number, lim_name: &str, lim_span: Option<Span>, span: Span) {
+        let u = self.units;
+        let mut d = Diagnostic::error(
+            codes::OUT_OF_RANGE,
+            span,
+            format!("{what} is beyond `{lim_name}`"),
+        )
+        .with_primary_label(format!("this is {}", fmt_number(value, u)));
+        d = match lim_span {
+            Some(s) => d.with_label(s, format!("`{lim_name}` is {} here", fmt_number(limit, u))),
+            None => d.with_note(format!("`{lim_name}` is {} by default", fmt_number(limit, u))),
+        };
+        d = d.with_help(format!("stay within the limit, or raise it with `limits {lim_name}=...`"));
+        self.report(d);
+    }
+
+    /// Builds the program settings and resolves every cut's overrides.
+    pub fn finish_settings(&mut self) -> (Settings, Vec<Cut>) {
+        let (max_depth, depth_span) = self.value_num("limits", "max_depth", DEFAULT_MAX_DEPTH);
+        let (max_tilt, tilt_span) = self.value_num("limits", "max_tilt", DEFAULT_MAX_TILT);
+        let (max_speed, speed_span) = self.value_num("limits", "max_speed", FR3_MAX_SPEED);
+        let (max_accel, _) = self.value_num("limits", "max_accel", FR3_MAX_ACCEL);
+        let (safe_z, safe_span) = self.value_num("travel", "safe_z", DEFAULT_SAFE_Z);
+        let (clearance, clear_span) = self.value_num("travel", "clearance", DEFAULT_CLEARANCE);
+        let (travel_speed, tspeed_span) = self.value_num("travel", "speed", DEFAULT_TRAVEL_SPEED);
+        if clearance >= safe_z {
+            let span = clear_span.or(safe_span).unwrap_or_default();
+            let u = self.units;
+            let mut d = Diagnostic::error(codes::OUT_OF_RANGE, span, "`clearance` must be below `safe_z`")
+                .with_primary_label(format!(
+                    "clearance {} is not below safe_z {}",
+                    fmt_number(Number::new(clearance, Dim::LENGTH), u),
+                    fmt_number(Number::new(safe_z, Dim::LENGTH), u)
+                ));
+            if let (Some(c), Some(s)) = (clear_span, safe_span) {
+                if c != s {
+                    d = d.with_label(s, "safe_z is set here");
+                }
+            }
+            self.report(d);
+        }
+        if let Some(s) = tspeed_span {
+            if travel_speed > max_speed {
+                let (v, l) = (Number::new(travel_speed, Dim::SPEED), Number::new(max_speed, Dim::SPEED));
+                self.over_limit("the travel speed", v, l, "max_speed", speed_span, s);
+            }
+        }
+        let set = self.header.set.clone();
+        let limits = (max_depth, depth_span, max_tilt, tilt_span, max_speed, speed_span);
+        self.check_given(&set, limits);
+        let pending = std::mem::take(&mut self.cuts);
+        let mut cuts = Vec::with_capacity(pending.len());
+        for c in pending {
+            self.check_given(&c.given, limits);
+            cuts.push(Cut {
+                curve: c.curve,
+                overrides: resolve(&set, &c.given),
+                span: c.span,
+                call_chain: c.chain,
+            });
+        }
+        let origin = self.point("workpiece", "origin").unwrap_or(vec![0.0, 0.0]);
+        let tool_name = match self.header.values.get(&("tool", "name")) {
+            Some((SetVal::Text(t), _)) => t.clone(),
+            _ => "gouge".to_string(),
+        };
+        let tcp_pitch = self.value_num("tool", "tcp_pitch", DEFAULT_TCP_PITCH).0;
+        let tcp_offset = self.point("tool", "tcp_offset").unwrap_or_else(|| {
+            vec![0.0, DEFAULT_TCP_REACH * DEFAULT_TCP_PITCH.sin(), DEFAULT_TCP_REACH * DEFAULT_TCP_PITCH.cos()]
+        });
+        let settings = Settings {
+            units: self.units,
+            skills: match &self.header.skills {
+                Some((path, span)) => SkillsChoice::File { path: path.clone(), span: *span },
+                None => SkillsChoice::Default,
+            },
+            workpiece: Workpiece {
+                surface_z: self.value_num("workpiece", "surface_z", DEFAULT_SURFACE_Z).0,
+                origin: [origin[0], origin[1]],
+                heading: self.value_num("workpiece", "heading", 0.0).0,
+                size: self.point("workpiece", "size").map(|p| [p[0], p[1]]),
+            },
+            travel: Travel { safe_z, speed: travel_speed, clearance },
+            home: self.point("home", "at").map(|p| [p[0], p[1], p[2]]),
+            limits: Limits { max_depth, max_tilt, max_speed, max_accel },
+            tool: Tool { name: tool_name, tcp_offset: [tcp_offset[0], tcp_offset[1], tcp_offset[2]], tcp_pitch },
+            defaults: resolve(&GivenOverrides::default(), &set),
+        };
+        (settings, cuts)
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn check_given(&mut self, g: &GivenOverrides, l: (f64, Option<Span>, f64, Option<Span>, f64, Option<Span>)) {
+        let (max_depth, depth_span, max_tilt, tilt_span, max_speed, speed_span) = l;
+        if let Some((v, s)) = g.plane_offset {
+            if v < -max_depth {
+                let (a, b) = (Number::new(v, Dim::LENGTH), Number::new(max_depth, Dim::LENGTH));
+                self.over_limit("this plane_offset", a, b, "max_depth", depth_span, s);
+            }
+        }
+        if let Some((v, s)) = g.tool_tilt {
+            if v.abs() > max_tilt {
+                let (a, b) = (Number::new(v, Dim::ANGLE), Number::new(max_tilt, Dim::ANGLE));
+                self.over_limit("this tool_tilt", a, b, "max_tilt", tilt_span, s);
+            }
+        }
+        if let Some((v, s)) = g.speed {
+            if v > max_speed {
+                let (a, b) = (Number::new(v, Dim::SPEED), Number::new(max_speed, Dim::SPEED));
+                self.over_limit("this speed", a, b, "max_speed", speed_span, s);
+            }
+        }
+    }
+}
+
+/// The overrides of a cut: its own `with` values over the program's `set` values.
+fn resolve(set: &GivenOverrides, own: &GivenOverrides) -> Overrides {
+    let pick = |a: Option<(f64, Span)>, b: Option<(f64, Span)>| a.or(b).map(|x| x.0);
+    Overrides {
+        plane_offset: pick(own.plane_offset, set.plane_offset).unwrap_or(0.0),
+        tool_tilt: pick(own.tool_tilt, set.tool_tilt).unwrap_or(0.0),
+        skill: own.skill.clone().or(set.skill.clone()).map(|x| x.0),
+        samples: own.samples.or(set.samples).map(|x| x.0).unwrap_or(DEFAULT_SAMPLES),
+        speed: pick(own.speed, set.speed),
+    }
+}

@@ -1,0 +1,356 @@
+//! The program header (`units`, `skills`, `workpiece`, `travel`, `home`, `limits`,
+//! `tool`, `set`) and per-cut overrides (`with`).
+//!
+//! Every setting is described once in a table: its name, kind (length, angle, speed,
+//! point, ...), valid range and default. The same table checks `set` and `with`, names
+//! unknown settings with "did you mean" and the list, and states the expected unit and
+//! range of a bad value. Header statements may stand only at the top level of the main
+//! file, each at most once; they apply to the whole program. The defaults and ranges
+//! are documented in `docs/language/header.md`.
+
+use super::context::{Ctx, GivenOverrides, R};
+use super::value::{fmt_number, Number, Value};
+use crate::diag::{codes, did_you_mean, Diagnostic};
+use crate::span::Span;
+use crate::syntax::ast::{ExprKind, NamedArg, Section};
+use crate::units::Dim;
+use std::collections::HashMap;
+
+/// The kind of value a setting takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// A length (plain numbers in `units`).
+    Length,
+    /// An angle (`deg`/`rad`).
+    Angle,
+    /// A speed (`mm/s`, ...).
+    Speed,
+    /// An acceleration: length/time² or a plain number in m/s².
+    Accel,
+    /// A 2D point of lengths.
+    Point2,
+    /// A 3D point of lengths.
+    Point3,
+    /// A string.
+    Text,
+    /// A skill name: a bare name or a string.
+    Name,
+    /// A whole number.
+    Count,
+}
+
+/// One setting: name, kind and valid range (SI; for points, per component).
+#[derive(Debug, Clone, Copy)]
+pub struct Spec {
+    /// Name as written.
+    pub name: &'static str,
+    /// Kind of value.
+    pub kind: Kind,
+    /// Least value.
+    pub min: f64,
+    /// True if `min` itself is not allowed.
+    pub min_open: bool,
+    /// Greatest value.
+    pub max: f64,
+}
+
+const fn spec(name: &'static str, kind: Kind, min: f64, min_open: bool, max: f64) -> Spec {
+    Spec { name, kind, min, min_open, max }
+}
+
+const MM: f64 = 1e-3;
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// Default number of observation points per cut (`samples`).
+pub const DEFAULT_SAMPLES: usize = 20;
+/// Default height of the board's top surface in the robot base frame: the study's.
+pub const DEFAULT_SURFACE_Z: f64 = -18.2 * MM;
+/// Default travel height above the surface.
+pub const DEFAULT_SAFE_Z: f64 = 20.0 * MM;
+/// Default travel speed.
+pub const DEFAULT_TRAVEL_SPEED: f64 = 50.0 * MM;
+/// Default least height above the surface outside cuts.
+pub const DEFAULT_CLEARANCE: f64 = 5.0 * MM;
+/// Default deepest tool position below the surface: the study's robot stopped at its
+/// force limit with the plane 6.8 mm below the surface, so 8 mm leaves a margin.
+pub const DEFAULT_MAX_DEPTH: f64 = 8.0 * MM;
+/// Default largest `tool_tilt` (the study used +2 to +4 degrees).
+pub const DEFAULT_MAX_TILT: f64 = 10.0 * DEG;
+/// The Franka FR3's Cartesian translation speed limit (libfranka `kMaxTranslationalVelocity`).
+pub const FR3_MAX_SPEED: f64 = 3.0;
+/// The Franka FR3's Cartesian translation acceleration limit (m/s²).
+pub const FR3_MAX_ACCEL: f64 = 9.0;
+/// Default shaft pitch from the flange axis (DESIGN "Tool and frames").
+pub const DEFAULT_TCP_PITCH: f64 = 60.0 * DEG;
+/// Default distance from the flange to the cutting edge along the shaft.
+pub const DEFAULT_TCP_REACH: f64 = 150.0 * MM;
+
+const L2: f64 = 2000.0 * MM;
+const WORKPIECE: &[Spec] = &[
+    spec("surface_z", Kind::Length, -1000.0 * MM, false, 1000.0 * MM),
+    spec("origin", Kind::Point2, -L2, false, L2),
+    spec("heading", Kind::Angle, -360.0 * DEG, false, 360.0 * DEG),
+    spec("size", Kind::Point2, 0.0, true, L2),
+];
+const TRAVEL: &[Spec] = &[
+    spec("safe_z", Kind::Length, 0.0, true, 500.0 * MM),
+    spec("speed", Kind::Speed, 0.0, true, FR3_MAX_SPEED),
+    spec("clearance", Kind::Length, 0.0, false, 500.0 * MM),
+];
+const HOME: &[Spec] = &[spec("at", Kind::Point3, -L2, false, L2)];
+const LIMITS: &[Spec] = &[
+    spec("max_depth", Kind::Length, 0.0, true, 100.0 * MM),
+    spec("max_tilt", Kind::Angle, 0.0, false, 45.0 * DEG),
+    spec("max_speed", Kind::Speed, 0.0, true, FR3_MAX_SPEED),
+    spec("max_accel", Kind::Accel, 0.0, true, FR3_MAX_ACCEL),
+];
+const TOOL: &[Spec] = &[
+    spec("name", Kind::Text, 0.0, false, 0.0),
+    spec("tcp_offset", Kind::Point3, -500.0 * MM, false, 500.0 * MM),
+    spec("tcp_pitch", Kind::Angle, -180.0 * DEG, false, 180.0 * DEG),
+];
+
+/// The settings of each header section.
+pub fn section_specs(section: Section) -> &'static [Spec] {
+    match section {
+        Section::Workpiece => WORKPIECE,
+        Section::Travel => TRAVEL,
+        Section::Home => HOME,
+        Section::Limits => LIMITS,
+        Section::Tool => TOOL,
+        Section::Set => OVERRIDES,
+    }
+}
+
+/// The per-cut overrides (`set` and `with`).
+pub const OVERRIDES: &[Spec] = &[
+    spec("plane_offset", Kind::Length, -50.0 * MM, false, 50.0 * MM),
+    spec("tool_tilt", Kind::Angle, -45.0 * DEG, false, 45.0 * DEG),
+    spec("skill", Kind::Name, 0.0, false, 0.0),
+    spec("samples", Kind::Count, 2.0, false, 1000.0),
+    spec("speed", Kind::Speed, 0.0, true, FR3_MAX_SPEED),
+];
+
+/// The keyword of a section.
+pub fn section_name(s: Section) -> &'static str {
+    match s {
+        Section::Workpiece => "workpiece",
+        Section::Travel => "travel",
+        Section::Home => "home",
+        Section::Limits => "limits",
+        Section::Tool => "tool",
+        Section::Set => "set",
+    }
+}
+
+/// A checked setting value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SetVal {
+    /// A number in SI units.
+    Num(f64),
+    /// A point in metres.
+    Point(Vec<f64>),
+    /// A string or name.
+    Text(String),
+    /// A whole number.
+    Count(usize),
+}
+
+/// The header as collected so far.
+#[derive(Debug, Default)]
+pub struct Header {
+    /// Where each header statement was written (for "given twice").
+    pub seen: HashMap<&'static str, Span>,
+    /// Checked values by section and name, with the span of each value.
+    pub values: HashMap<(&'static str, &'static str), (SetVal, Span)>,
+    /// `skills "file"` resolved, with its span.
+    pub skills: Option<(std::path::PathBuf, Span)>,
+    /// The `set` defaults.
+    pub set: GivenOverrides,
+}
+
+fn dim_of(kind: Kind) -> Dim {
+    match kind {
+        Kind::Angle => Dim::ANGLE,
+        Kind::Speed => Dim::SPEED,
+        Kind::Accel => Dim::new(1, 0, -2),
+        _ => Dim::LENGTH,
+    }
+}
+
+impl Ctx {
+    /// Describes the valid range of `spec`, in the units a maker writes.
+    pub fn range_text(&self, spec: &Spec) -> String {
+        let f = |v: f64| match spec.kind {
+            Kind::Count => format!("{v}"),
+            Kind::Accel => format!("{v}m/s²"),
+            k => fmt_number(Number::new(v, dim_of(k)), self.units),
+        };
+        if spec.min_open {
+            format!("more than {} and at most {}", f(spec.min), f(spec.max))
+        } else {
+            format!("from {} to {}", f(spec.min), f(spec.max))
+        }
+    }
+
+    fn out_of_range(&mut self, spec: &Spec, found: String, span: Span) -> super::context::Stop {
+        let d = Diagnostic::error(
+            codes::OUT_OF_RANGE,
+            span,
+            format!("`{}` is out of range", spec.name),
+        )
+        .with_primary_label(format!("this is {found}"))
+        .with_help(format!("`{}` must be {}", spec.name, self.range_text(spec)));
+        self.report(d)
+    }
+
+    fn check_range(&mut self, spec: &Spec, v: f64, n: Number, span: Span) -> R<()> {
+        let low_ok = if spec.min_open { v > spec.min } else { v >= spec.min };
+        if low_ok && v <= spec.max {
+            Ok(())
+        } else {
+            Err(self.out_of_range(spec, fmt_number(n, self.units), span))
+        }
+    }
+
+    /// Evaluates and checks one `name=value` against `specs`. Returns the spec and value.
+    pub fn setting(
+        &mut self,
+        specs: &'static [Spec],
+        what: &str,
+        arg: &NamedArg,
+    ) -> R<(&'static Spec, SetVal)> {
+        let name = arg.name.node.as_str();
+        let Some(spec) = specs.iter().find(|s| s.name == name) else {
+            let names: Vec<&str> = specs.iter().map(|s| s.name).collect();
+            let mut d = Diagnostic::error(
+                codes::UNKNOWN_SETTING,
+                arg.name.span,
+                format!("unknown setting `{name}` in {what}"),
+            )
+            .with_note(format!("{what} takes: {}", names.join(", ")));
+            if let Some(best) = did_you_mean(name, names.iter().copied()) {
+                d = d.with_help(format!("did you mean `{best}`?"));
+            }
+            return Err(self.report(d));
+        };
+        let e = &arg.value;
+        let val = match spec.kind {
+            Kind::Length | Kind::Angle | Kind::Speed => {
+                let v = self.expect_dim(e, dim_of(spec.kind))?;
+                let n = Number::new(v, dim_of(spec.kind));
+                self.check_range(spec, v, n, e.span)?;
+                SetVal::Num(v)
+            }
+            Kind::Accel => {
+                let n = self.expect_number(e)?;
+                let v = if n.dim.is_none() || n.dim == dim_of(Kind::Accel) {
+                    n.value
+                } else {
+                    return Err(self.wrong_dim(n, dim_of(Kind::Accel), e.span));
+                };
+                if !(v > spec.min && v <= spec.max) {
+                    return Err(self.out_of_range(spec, format!("{v}m/s²"), e.span));
+                }
+                SetVal::Num(v)
+            }
+            Kind::Point2 | Kind::Point3 => {
+                let n = if spec.kind == Kind::Point2 { 2 } else { 3 };
+                let p = self.expect_point(e, n)?;
+                for &c in &p {
+                    self.check_range(spec, c, Number::new(c, Dim::LENGTH), e.span)?;
+                }
+                SetVal::Point(p)
+            }
+            Kind::Text => match self.eval(e)? {
+                Value::Str(s) if !s.trim().is_empty() => SetVal::Text(s),
+                v => {
+                    let msg = format!("expected a non-empty string, found {}", v.kind());
+                    return Err(self.error(codes::WRONG_TYPE, e.span, msg));
+                }
+            },
+            Kind::Name => SetVal::Text(self.skill_name(e)?),
+            Kind::Count => {
+                let n = self.expect_number(e)?;
+                if !n.dim.is_none() || n.value.fract() != 0.0 {
+                    let d = Diagnostic::error(
+                        codes::OUT_OF_RANGE,
+                        e.span,
+                        format!("`{}` must be a whole number", spec.name),
+                    )
+                    .with_primary_label(format!("this is {}", fmt_number(n, self.units)))
+                    .with_help(format!("`{}` must be {}", spec.name, self.range_text(spec)));
+                    return Err(self.report(d));
+                }
+                self.check_range(spec, n.value, n, e.span)?;
+                SetVal::Count(n.value as usize)
+            }
+        };
+        Ok((spec, val))
+    }
+
+    /// A skill name: a bare name (unless it is a variable holding a string) or a string.
+    fn skill_name(&mut self, e: &crate::syntax::ast::Expr) -> R<String> {
+        if let ExprKind::Var(name) = &e.node {
+            let bound = self
+                .scopes
+                .visible_names(self.modules.get(&self.file).map(|m| &m.globals).unwrap_or(&Vec::new()))
+                .any(|n| n == name);
+            if !bound {
+                return Ok(name.clone());
+            }
+        }
+        match self.eval(e)? {
+            Value::Str(s) if !s.trim().is_empty() => Ok(s),
+            v => {
+                let msg = format!("expected a skill name, found {}", v.kind());
+                let d = Diagnostic::error(codes::WRONG_TYPE, e.span, msg)
+                    .with_help("write the skill's name, e.g. `skill=straight_short`");
+                Err(self.report(d))
+            }
+        }
+    }
+
+    /// Evaluates the overrides of a `with` or `set`, each at most once.
+    pub fn overrides(&mut self, args: &[NamedArg], what: &str) -> R<GivenOverrides> {
+        let mut out = GivenOverrides::default();
+        let mut seen: HashMap<&str, Span> = HashMap::new();
+        let mut failed = false;
+        for arg in args {
+            if let Some(first) = seen.get(arg.name.node.as_str()) {
+                let d = Diagnostic::error(
+                    codes::SETTING_TWICE,
+                    arg.name.span,
+                    format!("`{}` is given twice", arg.name.node),
+                )
+                .with_label(*first, "first given here");
+                self.report(d);
+                failed = true;
+                continue;
+            }
+            seen.insert(arg.name.node.as_str(), arg.name.span);
+            let (spec, val) = match self.setting(OVERRIDES, what, arg) {
+                Ok(x) => x,
+                Err(super::context::Stop::Abort) => return Err(super::context::Stop::Abort),
+                Err(_) => {
+                    failed = true;
+                    continue;
+                }
+            };
+            let span = arg.value.span;
+            match (spec.name, val) {
+                ("plane_offset", SetVal::Num(v)) => out.plane_offset = Some((v, span)),
+                ("tool_tilt", SetVal::Num(v)) => out.tool_tilt = Some((v, span)),
+                ("skill", SetVal::Text(s)) => out.skill = Some((s, span)),
+                ("samples", SetVal::Count(n)) => out.samples = Some((n, span)),
+                ("speed", SetVal::Num(v)) => out.speed = Some((v, span)),
+                _ => unreachable!("the override table and this match agree"),
+            }
+        }
+        if failed {
+            Err(super::context::Stop::Skip)
+        } else {
+            Ok(out)
+        }
+    }
+}
