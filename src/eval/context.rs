@@ -130,6 +130,9 @@ impl Ctx {
         if !self.reported.insert((d.code.id, d.span)) {
             return Stop::Skip;
         }
+        if d.primary_label.is_empty() {
+            d.primary_label = default_label(d.code).to_string();
+        }
         const SHOWN: usize = 3;
         for frame in self.chain.iter().rev().take(SHOWN) {
             d = d.with_label(frame.span, format!("in this call of `{}`", frame.pattern));
@@ -161,5 +164,37 @@ impl Ctx {
         if self.first_length.is_none() {
             self.first_length = Some(span);
         }
+    }
+}
+
+/// The text at the primary span when a diagnostic does not give its own.
+fn default_label(code: Code) -> &'static str {
+    use crate::diag::codes::*;
+    match code {
+        UNKNOWN_VARIABLE => "not defined here",
+        UNKNOWN_PATTERN => "not defined or imported",
+        UNKNOWN_FUNCTION => "no such function",
+        FUNCTION_ARITY => "wrong number of arguments",
+        UNKNOWN_PARAMETER => "no such parameter",
+        MISSING_ARGUMENT => "this call",
+        DUPLICATE_ARGUMENT => "given again here",
+        DUPLICATE_PATTERN => "defined again here",
+        UNKNOWN_FIELD => "no such component",
+        ZERO_LENGTH_LINE => "zero length",
+        POLYLINE_TOO_SHORT => "too few points",
+        ZERO_LENGTH_SEGMENT => "repeated point",
+        DEGENERATE_ARC | UNEVEN_ARC_SCALE => "this arc",
+        DEGENERATE_TRANSFORM => "factor 0",
+        HEADER_NOT_TOP_LEVEL => "not allowed here",
+        HEADER_TWICE | SETTING_TWICE => "given again here",
+        UNKNOWN_SETTING => "no such setting",
+        UNITS_TOO_LATE => "too late",
+        MODULE_NOT_FOUND | SKILLS_NOT_FOUND => "not found",
+        NAME_NOT_IN_MODULE => "not in this module",
+        NOT_ALLOWED_IN_MODULE => "not allowed in a used file",
+        UNREADABLE_FILE => "cannot read",
+        TOO_MANY_CUTS | TOO_MANY_CALLS | RECURSION_TOO_DEEP => "the limit is reached here",
+        INCLUDE_TOO_DEEP => "the limit is reached here",
+        _ => "here",
     }
 }
