@@ -65,15 +65,13 @@ codes! {
 
     // Geometry and evaluation (eval, geom).
     ARC_RADIUS_TOO_SMALL = "E0301", "an arc through two points whose radius is less than half the chord";
-    ZERO_LENGTH_LINE = "E0302", "a line whose start and end are the same point";
+    ZERO_LENGTH = "E0302", "a cut of zero length (a line from a point to itself, or shrunk by a transform)";
     POLYLINE_TOO_SHORT = "E0303", "a polyline with fewer than two points";
-    ZERO_LENGTH_SEGMENT = "E0304", "a polyline with two equal consecutive points";
-    DIVISION_BY_ZERO = "E0305", "a division or remainder by zero";
-    NOT_FINITE = "E0306", "a result that is not a finite number";
-    BAD_STEP = "E0307", "a loop step that is zero or points away from the end";
-    DEGENERATE_ARC = "E0308", "an arc with no radius or no sweep";
-    DEGENERATE_TRANSFORM = "E0309", "a scale by zero, which collapses the drawing";
-    UNEVEN_ARC_SCALE = "E0310", "an arc inside an uneven `scale`, which would not stay circular";
+    DIVISION_BY_ZERO = "E0304", "a division or remainder by zero";
+    NOT_FINITE = "E0305", "a result that is not a finite number";
+    BAD_STEP = "E0306", "a loop step that is zero or points away from the end";
+    DEGENERATE_ARC = "E0307", "an arc with no positive radius, or through two equal points";
+    DEGENERATE_TRANSFORM = "E0308", "a transform that collapses the drawing (a scale by zero)";
     // -- end of geometry and evaluation --
 
     // Program settings and includes (eval).

@@ -61,8 +61,8 @@ const fn spec(name: &'static str, kind: Kind, min: f64, min_open: bool, max: f64
 const MM: f64 = 1e-3;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
-/// Default number of observation points per cut (`samples`).
-pub const DEFAULT_SAMPLES: usize = 20;
+/// Default number of observation points per cut (`samples`), chosen by the geometry stage.
+pub use crate::geom::DEFAULT_SAMPLES;
 /// Default height of the board's top surface in the robot base frame: the study's.
 pub const DEFAULT_SURFACE_Z: f64 = -18.2 * MM;
 /// Default travel height above the surface.

@@ -8,10 +8,10 @@
 use super::context::{Ctx, Stop, R};
 use super::limits::range_count;
 use super::scope::{BindKind, Binding};
-use super::transform;
 use super::value::{fmt_number, Number, Value};
 use crate::diag::{codes, Diagnostic};
-use crate::span::{Span, Spanned};
+use crate::geom::{Affine2, P2};
+use crate::span::Spanned;
 use crate::syntax::ast::{Block, Expr, Stmt, StmtKind, Transform};
 use crate::units::Dim;
 
@@ -198,35 +198,35 @@ impl Ctx {
     }
 
     fn transform_stmt(&mut self, t: &Spanned<Transform>, body: &Block) -> R<()> {
-        let (map, uneven) = self.transform_of(&t.node, t.span)?;
-        self.xf.push(map, uneven);
+        let map = self.transform_of(&t.node)?;
+        self.xf.push(map);
         let r = self.exec_block(body);
         self.xf.pop();
         r
     }
 
-    fn about(&mut self, about: &Option<Expr>) -> R<[f64; 2]> {
+    fn about(&mut self, about: &Option<Expr>) -> R<P2> {
         match about {
-            Some(e) => self.expect_point2(e),
-            None => Ok([0.0, 0.0]),
+            Some(e) => self.expect_point2(e).map(P2::from),
+            None => Ok(P2::zeros()),
         }
     }
 
-    fn transform_of(&mut self, t: &Transform, span: Span) -> R<(crate::geom::Affine2, Option<Span>)> {
+    fn transform_of(&mut self, t: &Transform) -> R<Affine2> {
         Ok(match t {
             Transform::Translate(e) => {
                 let d = self.expect_point2(e)?;
-                (transform::translation(d[0], d[1]), None)
+                Affine2::translate(P2::from(d))
             }
             Transform::Rotate { angle, about } => {
                 let a = self.expect_angle(angle);
                 let p = self.about(about);
-                (transform::rotation(a?, p?), None)
+                Affine2::rotate(a?, p?)
             }
             Transform::Mirror { angle, about } => {
                 let a = self.expect_angle(angle);
                 let p = self.about(about);
-                (transform::reflection(a?, p?), None)
+                Affine2::mirror(a?, p?)
             }
             Transform::Scale { factor, about } => {
                 let f = self.eval(factor);
@@ -247,8 +247,7 @@ impl Ctx {
                         .with_help("use a factor other than 0 (negative factors mirror)");
                     return Err(self.report(d));
                 }
-                let uneven = (kx.abs() - ky.abs()).abs() > 1e-12 * kx.abs().max(ky.abs());
-                (transform::scaling(kx, ky, p), uneven.then_some(span))
+                Affine2::scale(kx, ky, p)
             }
         })
     }
