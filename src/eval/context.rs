@@ -126,26 +126,26 @@ impl Ctx {
 
     /// Records a diagnostic (once per code and span), adding where the active pattern
     /// calls came from, and returns [`Stop::Skip`].
-    pub fn report(&mut self, mut d: Diagnostic) -> Stop {
+    pub fn report(&mut self, d: Diagnostic) -> Stop {
+        self.record(d, 3);
+        Stop::Skip
+    }
+
+    fn record(&mut self, mut d: Diagnostic, shown: usize) {
         if !self.reported.insert((d.code.id, d.span)) {
-            return Stop::Skip;
+            return;
         }
         if d.primary_label.is_empty() {
             d.primary_label = default_label(d.code).to_string();
         }
-        const SHOWN: usize = 3;
-        for frame in self.chain.iter().rev().take(SHOWN) {
+        for frame in self.chain.iter().rev().take(shown) {
             d = d.with_label(frame.span, format!("in this call of `{}`", frame.pattern));
         }
-        if self.chain.len() > SHOWN {
-            let outer: Vec<&str> = self.chain[..self.chain.len() - SHOWN]
-                .iter()
-                .map(|f| f.pattern.as_str())
-                .collect();
-            d = d.with_note(format!("called through {}", outer.join(" → ")));
+        if self.chain.len() > shown {
+            let outer = compress(self.chain[..self.chain.len() - shown].iter().map(|f| f.pattern.as_str()));
+            d = d.with_note(format!("called through {outer}"));
         }
         self.diags.push(d);
-        Stop::Skip
     }
 
     /// Reports an error with `code` at `span`.
@@ -155,7 +155,7 @@ impl Ctx {
 
     /// Reports a limit error and returns [`Stop::Abort`].
     pub fn abort(&mut self, d: Diagnostic) -> Stop {
-        self.report(d);
+        self.record(d, 0);
         Stop::Abort
     }
 
@@ -196,4 +196,20 @@ fn default_label(code: Code) -> &'static str {
         INCLUDE_TOO_DEEP => "the limit is reached here",
         _ => "here",
     }
+}
+
+/// Pattern names joined with arrows, runs of one name shown once with a count.
+fn compress<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    let mut runs: Vec<(&str, usize)> = Vec::new();
+    for n in names {
+        match runs.last_mut() {
+            Some((last, k)) if *last == n => *k += 1,
+            _ => runs.push((n, 1)),
+        }
+    }
+    let parts: Vec<String> = runs
+        .iter()
+        .map(|(n, k)| if *k == 1 { format!("`{n}`") } else { format!("`{n}` ({k} times)") })
+        .collect();
+    parts.join(" → ")
 }

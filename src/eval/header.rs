@@ -43,7 +43,7 @@ impl Ctx {
         };
         if !self.at_header_level() {
             let (msg, help) = if self.file != self.main {
-                ("only the main file", "move it to the program that uses this file")
+                ("only in the main file", "move it to the program that uses this file")
             } else {
                 ("only at the top level", "move it out of the block, to the top of the file")
             };

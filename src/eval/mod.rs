@@ -117,6 +117,7 @@ fn warn_unused(ctx: &mut Ctx) {
             _ => (codes::UNUSED_VARIABLE, "variable"),
         };
         let d = Diagnostic::warning(code, span, format!("unused {what} `{name}`"))
+            .with_primary_label("never used")
             .with_help(format!("remove it, or name it `_{name}` to keep it"));
         ctx.diags.push(d);
     }
