@@ -56,7 +56,11 @@ fn every_case_matches_its_snapshot() {
             clean.push(path.display().to_string());
             continue;
         }
-        let name = path.file_stem().expect("a stem").to_string_lossy().into_owned();
+        let name = path
+            .file_stem()
+            .expect("a stem")
+            .to_string_lossy()
+            .into_owned();
         insta::with_settings!({
             snapshot_path => "ui/snapshots",
             prepend_module_to_snapshot => false,
@@ -80,5 +84,8 @@ fn every_source_level_code_has_a_case() {
         .filter(|c| !exempt(c) && !seen.contains(c.id))
         .map(|c| c.id)
         .collect();
-    assert!(missing.is_empty(), "codes without a tests/ui case: {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "codes without a tests/ui case: {missing:?}"
+    );
 }

@@ -52,7 +52,11 @@ pub fn print_diagnostics(ev: &Evaluated, format: MessageFormat) {
     match format {
         MessageFormat::Human => {
             let color = std::io::stderr().is_terminal();
-            let text = render::render_all(&ev.diagnostics, &ev.sources, render::RenderOptions { color });
+            let text = render::render_all(
+                &ev.diagnostics,
+                &ev.sources,
+                render::RenderOptions { color },
+            );
             eprint!("{text}");
         }
         MessageFormat::Json => print!("{}", json::render_lines(&ev.diagnostics, &ev.sources)),
@@ -71,7 +75,11 @@ pub fn run(args: CheckArgs) -> ExitCode {
     } else {
         if args.message_format == MessageFormat::Human {
             let n = ev.drawing.as_ref().map_or(0, |d| d.cuts.len());
-            eprintln!("{}: ok, {n} cut{}", args.file.display(), if n == 1 { "" } else { "s" });
+            eprintln!(
+                "{}: ok, {n} cut{}",
+                args.file.display(),
+                if n == 1 { "" } else { "s" }
+            );
         }
         ExitCode::SUCCESS
     }

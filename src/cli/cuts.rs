@@ -50,7 +50,11 @@ pub fn run(args: CutsArgs) -> ExitCode {
 
 fn mm(v: f64) -> String {
     let s = format!("{:.3}", v * 1e3);
-    if s == "-0.000" { "0.000".into() } else { s }
+    if s == "-0.000" {
+        "0.000".into()
+    } else {
+        s
+    }
 }
 
 fn point_mm(p: [f64; 2]) -> String {
@@ -61,13 +65,30 @@ fn point_mm(p: [f64; 2]) -> String {
 fn summary(c: &Curve) -> (&'static str, [f64; 2], [f64; 2], f64, Option<f64>) {
     match c {
         Curve::Line { from, to } => ("line", *from, *to, dist(*from, *to), None),
-        Curve::Arc { center, radius, start, sweep } => {
+        Curve::Arc {
+            center,
+            radius,
+            start,
+            sweep,
+        } => {
             let at = |a: f64| [center[0] + radius * a.cos(), center[1] + radius * a.sin()];
-            ("arc", at(*start), at(start + sweep), radius * sweep.abs(), Some(*sweep))
+            (
+                "arc",
+                at(*start),
+                at(start + sweep),
+                radius * sweep.abs(),
+                Some(*sweep),
+            )
         }
         Curve::Polyline { points } => {
             let l = points.windows(2).map(|w| dist(w[0], w[1])).sum();
-            ("polyline", points[0], *points.last().expect("two points or more"), l, None)
+            (
+                "polyline",
+                points[0],
+                *points.last().expect("two points or more"),
+                l,
+                None,
+            )
         }
     }
 }
@@ -79,8 +100,18 @@ fn dist(p: [f64; 2], q: [f64; 2]) -> f64 {
 /// The table of cuts, one row per cut, columns aligned.
 pub fn table(d: &Drawing, sources: &SourceMap) -> String {
     let header = [
-        "#", "line", "kind", "start (mm)", "end (mm)", "length mm", "sweep deg", "plane mm", "tilt deg", "skill",
-        "samples", "patterns",
+        "#",
+        "line",
+        "kind",
+        "start (mm)",
+        "end (mm)",
+        "length mm",
+        "sweep deg",
+        "plane mm",
+        "tilt deg",
+        "skill",
+        "samples",
+        "patterns",
     ];
     let mut rows: Vec<Vec<String>> = vec![header.iter().map(|s| s.to_string()).collect()];
     for (i, c) in d.cuts.iter().enumerate() {
@@ -98,7 +129,12 @@ pub fn table(d: &Drawing, sources: &SourceMap) -> String {
         out.push_str(line.trim_end());
         out.push('\n');
     }
-    let _ = writeln!(out, "{} cut{}", d.cuts.len(), if d.cuts.len() == 1 { "" } else { "s" });
+    let _ = writeln!(
+        out,
+        "{} cut{}",
+        d.cuts.len(),
+        if d.cuts.len() == 1 { "" } else { "s" }
+    );
     out
 }
 
@@ -115,12 +151,18 @@ fn row(i: usize, c: &Cut, sources: &SourceMap) -> Vec<String> {
         point_mm(start),
         point_mm(end),
         mm(length),
-        sweep.map(|s| format!("{:.2}", s.to_degrees())).unwrap_or_else(|| "-".into()),
+        sweep
+            .map(|s| format!("{:.2}", s.to_degrees()))
+            .unwrap_or_else(|| "-".into()),
         mm(o.plane_offset),
         format!("{:.2}", o.tool_tilt.to_degrees()),
         o.skill.clone().unwrap_or_else(|| "auto".into()),
         o.samples.to_string(),
-        if chain.is_empty() { "-".into() } else { chain.join(" > ") },
+        if chain.is_empty() {
+            "-".into()
+        } else {
+            chain.join(" > ")
+        },
     ]
 }
 

@@ -171,7 +171,10 @@ impl Ctx {
             "asin" | "acos" => {
                 let x = self.num_dim(name, &a[0], Dim::NONE)?;
                 if !(-1.0..=1.0).contains(&x) {
-                    return Err(self.domain(a[0].1, format!("`{name}` needs a value from -1 to 1, found {x}")));
+                    return Err(self.domain(
+                        a[0].1,
+                        format!("`{name}` needs a value from -1 to 1, found {x}"),
+                    ));
                 }
                 angle(if name == "asin" { x.asin() } else { x.acos() })
             }
@@ -184,13 +187,19 @@ impl Ctx {
                 if name == "atan2" {
                     angle(v[0].value.atan2(v[1].value))
                 } else {
-                    Ok(Value::Number(Number::new(v[0].value.hypot(v[1].value), v[0].dim)))
+                    Ok(Value::Number(Number::new(
+                        v[0].value.hypot(v[1].value),
+                        v[0].dim,
+                    )))
                 }
             }
             "sqrt" => {
                 let n = self.num(name, &a[0])?;
                 let Some(dim) = n.dim.sqrt() else {
-                    let msg = format!("cannot take the square root of {}", with_article(&n.dim.to_string()));
+                    let msg = format!(
+                        "cannot take the square root of {}",
+                        with_article(&n.dim.to_string())
+                    );
                     let d = Diagnostic::error(codes::WRONG_DIMENSION, a[0].1, msg)
                         .with_note("a square root halves the exponents, so they must be even (e.g. a length² gives a length)");
                     return Err(self.report(d));
@@ -207,7 +216,11 @@ impl Ctx {
             "min" | "max" => {
                 let v = self.same_dim(name, a)?;
                 let pick = v.iter().copied().reduce(|x, y| {
-                    if (name == "min") == (y.value < x.value) { y } else { x }
+                    if (name == "min") == (y.value < x.value) {
+                        y
+                    } else {
+                        x
+                    }
                 });
                 Ok(Value::Number(pick.expect("at least one argument")))
             }
@@ -215,11 +228,18 @@ impl Ctx {
                 let v = self.same_dim(name, a)?;
                 let (x, lo, hi) = (v[0], v[1], v[2]);
                 if lo.value > hi.value {
-                    let d = Diagnostic::error(codes::WRONG_TYPE, a[1].1, "`clamp` needs its lower bound at most its upper bound")
-                        .with_label(a[2].1, "upper bound");
+                    let d = Diagnostic::error(
+                        codes::WRONG_TYPE,
+                        a[1].1,
+                        "`clamp` needs its lower bound at most its upper bound",
+                    )
+                    .with_label(a[2].1, "upper bound");
                     return Err(self.report(d));
                 }
-                Ok(Value::Number(Number::new(x.value.clamp(lo.value, hi.value), x.dim)))
+                Ok(Value::Number(Number::new(
+                    x.value.clamp(lo.value, hi.value),
+                    x.dim,
+                )))
             }
             "floor" | "ceil" | "round" => {
                 let n = self.num(name, &a[0])?;
@@ -227,9 +247,14 @@ impl Ctx {
                     let d = Diagnostic::error(
                         codes::WRONG_DIMENSION,
                         a[0].1,
-                        format!("`{name}` expects a plain number, found {}", with_article(&n.dim.to_string())),
+                        format!(
+                            "`{name}` expects a plain number, found {}",
+                            with_article(&n.dim.to_string())
+                        ),
                     )
-                    .with_help(format!("divide by a unit first, e.g. `{name}(x / 1mm) * 1mm`"));
+                    .with_help(format!(
+                        "divide by a unit first, e.g. `{name}(x / 1mm) * 1mm`"
+                    ));
                     return Err(self.report(d));
                 }
                 plain(match name {
@@ -246,8 +271,15 @@ impl Ctx {
                 } else {
                     let ok = e.fract() == 0.0 && e.abs() <= 6.0;
                     if !ok {
-                        let d = Diagnostic::error(codes::WRONG_DIMENSION, a[1].1, "`pow` of a value with a unit needs a whole exponent from -6 to 6")
-                            .with_label(a[0].1, format!("this is {}", with_article(&x.dim.to_string())));
+                        let d = Diagnostic::error(
+                            codes::WRONG_DIMENSION,
+                            a[1].1,
+                            "`pow` of a value with a unit needs a whole exponent from -6 to 6",
+                        )
+                        .with_label(
+                            a[0].1,
+                            format!("this is {}", with_article(&x.dim.to_string())),
+                        );
                         return Err(self.report(d));
                     }
                     let k = e as i8;
@@ -268,7 +300,10 @@ impl Ctx {
                     }
                     _ => {
                         let v = self.same_dim(name, &a[..2])?;
-                        Ok(Value::Number(Number::new(v[0].value + (v[1].value - v[0].value) * t, v[0].dim)))
+                        Ok(Value::Number(Number::new(
+                            v[0].value + (v[1].value - v[0].value) * t,
+                            v[0].dim,
+                        )))
                     }
                 }
             }

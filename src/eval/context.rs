@@ -142,7 +142,11 @@ impl Ctx {
             d = d.with_label(frame.span, format!("in this call of `{}`", frame.pattern));
         }
         if self.chain.len() > shown {
-            let outer = compress(self.chain[..self.chain.len() - shown].iter().map(|f| f.pattern.as_str()));
+            let outer = compress(
+                self.chain[..self.chain.len() - shown]
+                    .iter()
+                    .map(|f| f.pattern.as_str()),
+            );
             d = d.with_note(format!("called through {outer}"));
         }
         self.diags.push(d);
@@ -193,6 +197,7 @@ fn default_label(code: Code) -> &'static str {
         NOT_ALLOWED_IN_MODULE => "not allowed in a used file",
         UNREADABLE_FILE => "cannot read",
         TOO_MANY_CUTS | TOO_MANY_CALLS | RECURSION_TOO_DEEP => "the limit is reached here",
+        SHADOWED_PATTERN => "defined here",
         INCLUDE_TOO_DEEP => "the limit is reached here",
         _ => "here",
     }
@@ -209,7 +214,13 @@ fn compress<'a>(names: impl Iterator<Item = &'a str>) -> String {
     }
     let parts: Vec<String> = runs
         .iter()
-        .map(|(n, k)| if *k == 1 { format!("`{n}`") } else { format!("`{n}` ({k} times)") })
+        .map(|(n, k)| {
+            if *k == 1 {
+                format!("`{n}`")
+            } else {
+                format!("`{n}` ({k} times)")
+            }
+        })
         .collect();
     parts.join(" → ")
 }

@@ -21,7 +21,12 @@ fn len(n: f64) -> Number {
 
 impl Ctx {
     /// Runs a `cut` statement.
-    pub fn cut_stmt(&mut self, geometry: &Spanned<Geometry>, with: &[NamedArg], span: Span) -> R<()> {
+    pub fn cut_stmt(
+        &mut self,
+        geometry: &Spanned<Geometry>,
+        with: &[NamedArg],
+        span: Span,
+    ) -> R<()> {
         if self.cuts.len() >= self.limits.max_cuts {
             let d = Diagnostic::error(
                 codes::TOO_MANY_CUTS,
@@ -44,11 +49,9 @@ impl Ctx {
                         geometry.span,
                         "this cut shrinks to nothing under its transform blocks",
                     ),
-                    GeomError::DegenerateTransform => Diagnostic::error(
-                        codes::DEGENERATE_TRANSFORM,
-                        geometry.span,
-                        e.to_string(),
-                    ),
+                    GeomError::DegenerateTransform => {
+                        Diagnostic::error(codes::DEGENERATE_TRANSFORM, geometry.span, e.to_string())
+                    }
                     other => Diagnostic::error(codes::NOT_FINITE, geometry.span, other.to_string()),
                 };
                 let d = match e.help() {
@@ -67,17 +70,30 @@ impl Ctx {
         Ok(())
     }
 
-    fn geom_error(&mut self, e: GeomError, g: &Spanned<Geometry>, radius: Option<&Expr>, ends: Option<Span>) -> Stop {
+    fn geom_error(
+        &mut self,
+        e: GeomError,
+        g: &Spanned<Geometry>,
+        radius: Option<&Expr>,
+        ends: Option<Span>,
+    ) -> Stop {
         let u = self.units;
         let radius_span = radius.map(|r| r.span).unwrap_or(g.span);
         let d = match &e {
-            GeomError::RadiusTooSmall { radius, chord, min_radius } => Diagnostic::error(
+            GeomError::RadiusTooSmall {
+                radius,
+                chord,
+                min_radius,
+            } => Diagnostic::error(
                 codes::ARC_RADIUS_TOO_SMALL,
                 radius_span,
                 "the radius is too small for the distance between the end points",
             )
             .with_primary_label(format!("radius {}", fmt_number(len(*radius), u)))
-            .with_label(ends.unwrap_or(g.span), format!("these points are {} apart", fmt_number(len(*chord), u)))
+            .with_label(
+                ends.unwrap_or(g.span),
+                format!("these points are {} apart", fmt_number(len(*chord), u)),
+            )
             .with_help(format!(
                 "the least radius for these end points is {} (half the chord)",
                 fmt_number(len(*min_radius), u)
@@ -106,9 +122,11 @@ impl Ctx {
                 g.span,
                 format!("a polyline needs at least 2 points, found {found}"),
             ),
-            GeomError::NonFinite { what } => {
-                Diagnostic::error(codes::NOT_FINITE, g.span, format!("the {what} is not a finite number"))
-            }
+            GeomError::NonFinite { what } => Diagnostic::error(
+                codes::NOT_FINITE,
+                g.span,
+                format!("the {what} is not a finite number"),
+            ),
             GeomError::DegenerateTransform | GeomError::TooFewSamples { .. } => {
                 Diagnostic::error(codes::NOT_FINITE, g.span, e.to_string())
             }
@@ -129,7 +147,13 @@ impl Ctx {
                 Curve::line(P2::from(p), P2::from(q))
                     .map_err(|e| self.geom_error(e, g, None, Some(from.span.to(to.span))))
             }
-            Geometry::ArcCenter { center, radius, start, end, dir } => {
+            Geometry::ArcCenter {
+                center,
+                radius,
+                start,
+                end,
+                dir,
+            } => {
                 let c = self.expect_point2(center);
                 let r = self.expect_length(radius);
                 let a0 = self.expect_angle(start);
@@ -138,7 +162,12 @@ impl Ctx {
                 Curve::arc_center(P2::from(c), r, a0, a1, dir.node)
                     .map_err(|e| self.geom_error(e, g, Some(radius), None))
             }
-            Geometry::ArcPoints { from, to, radius, dir } => {
+            Geometry::ArcPoints {
+                from,
+                to,
+                radius,
+                dir,
+            } => {
                 let p = self.expect_point2(from);
                 let q = self.expect_point2(to);
                 let r = self.expect_length(radius);
@@ -149,7 +178,10 @@ impl Ctx {
             Geometry::Polyline(list) => {
                 let v = self.eval(list)?;
                 let Value::List(items) = v else {
-                    let msg = format!("a polyline takes a list of points `[p0, p1, ...]`, found {}", v.kind());
+                    let msg = format!(
+                        "a polyline takes a list of points `[p0, p1, ...]`, found {}",
+                        v.kind()
+                    );
                     return Err(self.error(codes::WRONG_TYPE, list.span, msg));
                 };
                 let mut pts = Vec::with_capacity(items.len());

@@ -36,7 +36,7 @@ impl Ctx {
     }
 
     /// Converts a number to a length in metres (plain numbers in `units`), or reports.
-    pub fn to_length(&mut self, n: Number, span: Span) -> R<f64> {
+    pub fn length_of(&mut self, n: Number, span: Span) -> R<f64> {
         if n.dim.is_none() {
             self.note_length(span);
         }
@@ -49,7 +49,7 @@ impl Ctx {
     /// Evaluates a length in metres.
     pub fn expect_length(&mut self, e: &Expr) -> R<f64> {
         let n = self.expect_number(e)?;
-        self.to_length(n, e.span)
+        self.length_of(n, e.span)
     }
 
     /// Evaluates a number of dimension `dim` (no coercion), in SI units.
@@ -81,13 +81,22 @@ impl Ctx {
                 with_article(&n.dim.to_string())
             ),
         )
-        .with_primary_label(format!("this is {}", super::value::fmt_number(n, self.units)));
+        .with_primary_label(format!(
+            "this is {}",
+            super::value::fmt_number(n, self.units)
+        ));
         if n.dim.is_none() {
             if let Some(u) = example_unit(want, self.units) {
-                d = d.with_help(format!("write it with a unit, e.g. `{}{u}`", fmt_float(n.value)));
+                d = d.with_help(format!(
+                    "write it with a unit, e.g. `{}{u}`",
+                    fmt_float(n.value)
+                ));
             }
         } else if let Some(u) = example_unit(want, self.units) {
-            d = d.with_help(format!("{} is written with a unit such as `{u}`", with_article(&want.to_string())));
+            d = d.with_help(format!(
+                "{} is written with a unit such as `{u}`",
+                with_article(&want.to_string())
+            ));
         }
         self.report(d)
     }
@@ -104,7 +113,7 @@ impl Ctx {
             Value::Point(c) if c.len() == n => {
                 let mut out = Vec::with_capacity(n);
                 for comp in c {
-                    out.push(self.to_length(comp, span)?);
+                    out.push(self.length_of(comp, span)?);
                 }
                 Ok(out)
             }
@@ -112,7 +121,11 @@ impl Ctx {
                 let msg = format!("expected a point with {n} components, found {}", v.kind());
                 let d = Diagnostic::error(codes::WRONG_TYPE, span, msg)
                     .with_primary_label(format!("this is {}", fmt_value(&v, self.units)))
-                    .with_help(if n == 2 { "write a point as `(x, y)`" } else { "write a point as `(x, y, z)`" });
+                    .with_help(if n == 2 {
+                        "write a point as `(x, y)`"
+                    } else {
+                        "write a point as `(x, y, z)`"
+                    });
                 Err(self.report(d))
             }
         }

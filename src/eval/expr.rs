@@ -59,7 +59,11 @@ impl Ctx {
             ExprKind::Field { base, field } => {
                 let v = self.eval(base)?;
                 let Value::Point(comps) = &v else {
-                    let msg = format!("expected a point before `.{}`, found {}", field.node, v.kind());
+                    let msg = format!(
+                        "expected a point before `.{}`, found {}",
+                        field.node,
+                        v.kind()
+                    );
                     return Err(self.error(codes::WRONG_TYPE, base.span, msg));
                 };
                 let idx = match field.node.as_str() {
@@ -173,7 +177,9 @@ impl Ctx {
         match (op, v) {
             (UnOp::Neg, Value::Number(n)) => Ok(Value::Number(Number::new(-n.value, n.dim))),
             (UnOp::Neg, Value::Point(c)) => Ok(Value::Point(
-                c.into_iter().map(|n| Number::new(-n.value, n.dim)).collect(),
+                c.into_iter()
+                    .map(|n| Number::new(-n.value, n.dim))
+                    .collect(),
             )),
             (UnOp::Not, Value::Bool(b)) => Ok(Value::Bool(!b)),
             (op, v) => {
@@ -312,7 +318,8 @@ impl Ctx {
 
     /// In point arithmetic a plain component next to a length is a length.
     fn coerce_pair(&mut self, a: Number, b: Number, ls: Span, rs: Span) -> (Number, Number) {
-        let to_len = |n: Number, u: crate::units::Unit| Number::new(n.value * u.to_si(), Dim::LENGTH);
+        let to_len =
+            |n: Number, u: crate::units::Unit| Number::new(n.value * u.to_si(), Dim::LENGTH);
         match (a.dim, b.dim) {
             (Dim::LENGTH, d) if d.is_none() => {
                 self.note_length(rs);
@@ -327,8 +334,18 @@ impl Ctx {
     }
 
     fn dim_op(&mut self, a: Dim, b: Dim, times: bool, span: Span) -> R<Dim> {
-        let f = |x: i8, y: i8| if times { x.checked_add(y) } else { x.checked_sub(y) };
-        match (f(a.length, b.length), f(a.angle, b.angle), f(a.time, b.time)) {
+        let f = |x: i8, y: i8| {
+            if times {
+                x.checked_add(y)
+            } else {
+                x.checked_sub(y)
+            }
+        };
+        match (
+            f(a.length, b.length),
+            f(a.angle, b.angle),
+            f(a.time, b.time),
+        ) {
             (Some(l), Some(an), Some(t)) if l.abs() <= 12 && an.abs() <= 12 && t.abs() <= 12 => {
                 Ok(Dim::new(l, an, t))
             }
@@ -380,7 +397,12 @@ impl Ctx {
         let d = Diagnostic::error(
             codes::WRONG_TYPE,
             ls,
-            format!("`{}` cannot combine {} and {}", op_str(op), l.kind(), r.kind()),
+            format!(
+                "`{}` cannot combine {} and {}",
+                op_str(op),
+                l.kind(),
+                r.kind()
+            ),
         )
         .with_primary_label(format!("this is {}", l.kind()))
         .with_label(rs, format!("this is {}", r.kind()));
@@ -399,11 +421,32 @@ impl Ctx {
         let mut d = Diagnostic::error(
             codes::DIMENSION_MISMATCH,
             ls,
-            format!("cannot {verb} {} and {}", with_article(&ka), with_article(&kb)),
+            format!(
+                "cannot {verb} {} and {}",
+                with_article(&ka),
+                with_article(&kb)
+            ),
         )
-        .with_primary_label(format!("this is {} ({})", with_article(&ka), fmt_number(a, self.units)))
-        .with_label(rs, format!("this is {} ({})", with_article(&kb), fmt_number(b, self.units)));
-        let plain = if a.dim.is_none() { Some((a, b)) } else if b.dim.is_none() { Some((b, a)) } else { None };
+        .with_primary_label(format!(
+            "this is {} ({})",
+            with_article(&ka),
+            fmt_number(a, self.units)
+        ))
+        .with_label(
+            rs,
+            format!(
+                "this is {} ({})",
+                with_article(&kb),
+                fmt_number(b, self.units)
+            ),
+        );
+        let plain = if a.dim.is_none() {
+            Some((a, b))
+        } else if b.dim.is_none() {
+            Some((b, a))
+        } else {
+            None
+        };
         if let Some((p, other)) = plain {
             let unit = match other.dim {
                 Dim::LENGTH => Some(self.units.to_string()),

@@ -43,9 +43,15 @@ impl Ctx {
         };
         if !self.at_header_level() {
             let (msg, help) = if self.file != self.main {
-                ("only in the main file", "move it to the program that uses this file")
+                (
+                    "only in the main file",
+                    "move it to the program that uses this file",
+                )
             } else {
-                ("only at the top level", "move it out of the block, to the top of the file")
+                (
+                    "only at the top level",
+                    "move it out of the block, to the top of the file",
+                )
             };
             let d = Diagnostic::error(
                 codes::HEADER_NOT_TOP_LEVEL,
@@ -125,13 +131,20 @@ impl Ctx {
             }
             seen.insert(arg.name.node.as_str(), arg.name.span);
             if let Ok((spec, val)) = self.setting(specs, &what, arg) {
-                self.header.values.insert((name, spec.name), (val, arg.value.span));
+                self.header
+                    .values
+                    .insert((name, spec.name), (val, arg.value.span));
             }
         }
         Ok(())
     }
 
-    fn value_num(&self, section: &'static str, name: &'static str, default: f64) -> (f64, Option<Span>) {
+    fn value_num(
+        &self,
+        section: &'static str,
+        name: &'static str,
+        default: f64,
+    ) -> (f64, Option<Span>) {
         match self.header.values.get(&(section, name)) {
             Some((SetVal::Num(v), s)) => (*v, Some(*s)),
             _ => (default, None),
@@ -146,7 +159,15 @@ impl Ctx {
     }
 
     /// Reports `value` (at `span`) exceeding a limit; labels the limit if it was set.
-    fn over_limit(&mut self, what: &str, value: Number, limit: Number, lim_name: &str, lim_span: Option<Span>, span: Span) {
+    fn over_limit(
+        &mut self,
+        what: &str,
+        value: Number,
+        limit: Number,
+        lim_name: &str,
+        lim_span: Option<Span>,
+        span: Span,
+    ) {
         let u = self.units;
         let mut d = Diagnostic::error(
             codes::OUT_OF_RANGE,
@@ -156,9 +177,14 @@ impl Ctx {
         .with_primary_label(format!("this is {}", fmt_number(value, u)));
         d = match lim_span {
             Some(s) => d.with_label(s, format!("`{lim_name}` is {} here", fmt_number(limit, u))),
-            None => d.with_note(format!("`{lim_name}` is {} by default", fmt_number(limit, u))),
+            None => d.with_note(format!(
+                "`{lim_name}` is {} by default",
+                fmt_number(limit, u)
+            )),
         };
-        d = d.with_help(format!("stay within the limit, or raise it with `limits {lim_name}=...`"));
+        d = d.with_help(format!(
+            "stay within the limit, or raise it with `limits {lim_name}=...`"
+        ));
         self.report(d);
     }
 
@@ -174,12 +200,16 @@ impl Ctx {
         if clearance >= safe_z {
             let span = clear_span.or(safe_span).unwrap_or_default();
             let u = self.units;
-            let mut d = Diagnostic::error(codes::OUT_OF_RANGE, span, "`clearance` must be below `safe_z`")
-                .with_primary_label(format!(
-                    "clearance {} is not below safe_z {}",
-                    fmt_number(Number::new(clearance, Dim::LENGTH), u),
-                    fmt_number(Number::new(safe_z, Dim::LENGTH), u)
-                ));
+            let mut d = Diagnostic::error(
+                codes::OUT_OF_RANGE,
+                span,
+                "`clearance` must be below `safe_z`",
+            )
+            .with_primary_label(format!(
+                "clearance {} is not below safe_z {}",
+                fmt_number(Number::new(clearance, Dim::LENGTH), u),
+                fmt_number(Number::new(safe_z, Dim::LENGTH), u)
+            ));
             if let (Some(c), Some(s)) = (clear_span, safe_span) {
                 if c != s {
                     d = d.with_label(s, "safe_z is set here");
@@ -189,12 +219,17 @@ impl Ctx {
         }
         if let Some(s) = tspeed_span {
             if travel_speed > max_speed {
-                let (v, l) = (Number::new(travel_speed, Dim::SPEED), Number::new(max_speed, Dim::SPEED));
+                let (v, l) = (
+                    Number::new(travel_speed, Dim::SPEED),
+                    Number::new(max_speed, Dim::SPEED),
+                );
                 self.over_limit("the travel speed", v, l, "max_speed", speed_span, s);
             }
         }
         let set = self.header.set.clone();
-        let limits = (max_depth, depth_span, max_tilt, tilt_span, max_speed, speed_span);
+        let limits = (
+            max_depth, depth_span, max_tilt, tilt_span, max_speed, speed_span,
+        );
         self.check_given(&set, limits);
         let pending = std::mem::take(&mut self.cuts);
         let mut cuts = Vec::with_capacity(pending.len());
@@ -214,47 +249,82 @@ impl Ctx {
         };
         let tcp_pitch = self.value_num("tool", "tcp_pitch", DEFAULT_TCP_PITCH).0;
         let tcp_offset = self.point("tool", "tcp_offset").unwrap_or_else(|| {
-            vec![0.0, DEFAULT_TCP_REACH * DEFAULT_TCP_PITCH.sin(), DEFAULT_TCP_REACH * DEFAULT_TCP_PITCH.cos()]
+            vec![
+                0.0,
+                DEFAULT_TCP_REACH * DEFAULT_TCP_PITCH.sin(),
+                DEFAULT_TCP_REACH * DEFAULT_TCP_PITCH.cos(),
+            ]
         });
         let settings = Settings {
             units: self.units,
             skills: match &self.header.skills {
-                Some((path, span)) => SkillsChoice::File { path: path.clone(), span: *span },
+                Some((path, span)) => SkillsChoice::File {
+                    path: path.clone(),
+                    span: *span,
+                },
                 None => SkillsChoice::Default,
             },
             workpiece: Workpiece {
-                surface_z: self.value_num("workpiece", "surface_z", DEFAULT_SURFACE_Z).0,
+                surface_z: self
+                    .value_num("workpiece", "surface_z", DEFAULT_SURFACE_Z)
+                    .0,
                 origin: [origin[0], origin[1]],
                 heading: self.value_num("workpiece", "heading", 0.0).0,
                 size: self.point("workpiece", "size").map(|p| [p[0], p[1]]),
             },
-            travel: Travel { safe_z, speed: travel_speed, clearance },
+            travel: Travel {
+                safe_z,
+                speed: travel_speed,
+                clearance,
+            },
             home: self.point("home", "at").map(|p| [p[0], p[1], p[2]]),
-            limits: Limits { max_depth, max_tilt, max_speed, max_accel },
-            tool: Tool { name: tool_name, tcp_offset: [tcp_offset[0], tcp_offset[1], tcp_offset[2]], tcp_pitch },
+            limits: Limits {
+                max_depth,
+                max_tilt,
+                max_speed,
+                max_accel,
+            },
+            tool: Tool {
+                name: tool_name,
+                tcp_offset: [tcp_offset[0], tcp_offset[1], tcp_offset[2]],
+                tcp_pitch,
+            },
             defaults: resolve(&GivenOverrides::default(), &set),
         };
         (settings, cuts)
     }
 
     #[allow(clippy::type_complexity)]
-    fn check_given(&mut self, g: &GivenOverrides, l: (f64, Option<Span>, f64, Option<Span>, f64, Option<Span>)) {
+    fn check_given(
+        &mut self,
+        g: &GivenOverrides,
+        l: (f64, Option<Span>, f64, Option<Span>, f64, Option<Span>),
+    ) {
         let (max_depth, depth_span, max_tilt, tilt_span, max_speed, speed_span) = l;
         if let Some((v, s)) = g.plane_offset {
             if v < -max_depth {
-                let (a, b) = (Number::new(v, Dim::LENGTH), Number::new(max_depth, Dim::LENGTH));
+                let (a, b) = (
+                    Number::new(v, Dim::LENGTH),
+                    Number::new(max_depth, Dim::LENGTH),
+                );
                 self.over_limit("this plane_offset", a, b, "max_depth", depth_span, s);
             }
         }
         if let Some((v, s)) = g.tool_tilt {
             if v.abs() > max_tilt {
-                let (a, b) = (Number::new(v, Dim::ANGLE), Number::new(max_tilt, Dim::ANGLE));
+                let (a, b) = (
+                    Number::new(v, Dim::ANGLE),
+                    Number::new(max_tilt, Dim::ANGLE),
+                );
                 self.over_limit("this tool_tilt", a, b, "max_tilt", tilt_span, s);
             }
         }
         if let Some((v, s)) = g.speed {
             if v > max_speed {
-                let (a, b) = (Number::new(v, Dim::SPEED), Number::new(max_speed, Dim::SPEED));
+                let (a, b) = (
+                    Number::new(v, Dim::SPEED),
+                    Number::new(max_speed, Dim::SPEED),
+                );
                 self.over_limit("this speed", a, b, "max_speed", speed_span, s);
             }
         }
@@ -268,7 +338,11 @@ fn resolve(set: &GivenOverrides, own: &GivenOverrides) -> Overrides {
         plane_offset: pick(own.plane_offset, set.plane_offset).unwrap_or(0.0),
         tool_tilt: pick(own.tool_tilt, set.tool_tilt).unwrap_or(0.0),
         skill: own.skill.clone().or(set.skill.clone()).map(|x| x.0),
-        samples: own.samples.or(set.samples).map(|x| x.0).unwrap_or(DEFAULT_SAMPLES),
+        samples: own
+            .samples
+            .or(set.samples)
+            .map(|x| x.0)
+            .unwrap_or(DEFAULT_SAMPLES),
         speed: pick(own.speed, set.speed),
     }
 }

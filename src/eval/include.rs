@@ -25,6 +25,8 @@ pub struct Module {
     pub patterns: HashMap<String, Rc<PatternDef>>,
     /// Names of the patterns the file itself defines, in order.
     pub own: Vec<String>,
+    /// Names of patterns whose definition failed to parse (calls stay silent).
+    pub broken: Vec<String>,
     /// Top-level `let` bindings.
     pub globals: Frame,
 }
@@ -33,7 +35,10 @@ pub struct Module {
 pub fn std_module_defining(name: &str) -> Option<String> {
     for (stem, text) in crate::stdlib::MODULES {
         let program = crate::syntax::parse(FileId(0), text).program;
-        let found = program.items.iter().any(|s| matches!(&s.node, StmtKind::Pattern { name: n, .. } if n.node == name));
+        let found = program
+            .items
+            .iter()
+            .any(|s| matches!(&s.node, StmtKind::Pattern { name: n, .. } if n.node == name));
         if found {
             return Some(format!("std/{stem}"));
         }
@@ -83,7 +88,22 @@ impl Ctx {
 
     fn hoist(&mut self, file: FileId, program: &Program) {
         for s in &program.items {
-            let StmtKind::Pattern { name, params, body, .. } = &s.node else { continue };
+            if let StmtKind::Error = s.node {
+                if let Some(("pattern", name)) = self.error_stmt_head(s.span) {
+                    self.modules
+                        .get_mut(&file)
+                        .expect("just inserted")
+                        .broken
+                        .push(name);
+                }
+                continue;
+            }
+            let StmtKind::Pattern {
+                name, params, body, ..
+            } = &s.node
+            else {
+                continue;
+            };
             let module = self.modules.get_mut(&file).expect("just inserted");
             if let Some(first) = module.patterns.get(&name.node) {
                 let first = first.name.span;
@@ -123,13 +143,17 @@ impl Ctx {
 
     fn resolve_uses(&mut self, file: FileId, program: &Program) -> Result<(), Stop> {
         for s in &program.items {
-            let StmtKind::Use { items, path } = &s.node else { continue };
+            let StmtKind::Use { items, path } = &s.node else {
+                continue;
+            };
             let target = match self.open_module(path) {
                 Ok(t) => t,
                 Err(Stop::Abort) => return Err(Stop::Abort),
                 Err(Stop::Skip) => continue,
             };
-            let Some(module) = self.modules.get(&target) else { continue };
+            let Some(module) = self.modules.get(&target) else {
+                continue;
+            };
             let own = module.own.clone();
             let defs = module.patterns.clone();
             let mut imports: Vec<(Rc<PatternDef>, Span)> = Vec::new();
@@ -147,10 +171,22 @@ impl Ctx {
                                 let mut d = Diagnostic::error(
                                     codes::NAME_NOT_IN_MODULE,
                                     n.span,
-                                    format!("`{}` does not define a pattern `{}`", path.node, n.node),
+                                    format!(
+                                        "`{}` does not define a pattern `{}`",
+                                        path.node, n.node
+                                    ),
                                 )
-                                .with_note(format!("it defines: {}", if own.is_empty() { "no patterns".to_string() } else { own.join(", ") }));
-                                if let Some(best) = did_you_mean(&n.node, own.iter().map(String::as_str)) {
+                                .with_note(format!(
+                                    "it defines: {}",
+                                    if own.is_empty() {
+                                        "no patterns".to_string()
+                                    } else {
+                                        own.join(", ")
+                                    }
+                                ));
+                                if let Some(best) =
+                                    did_you_mean(&n.node, own.iter().map(String::as_str))
+                                {
                                     d = d.with_help(format!("did you mean `{best}`?"));
                                 }
                                 self.report(d);
@@ -167,14 +203,21 @@ impl Ctx {
                     }
                     let shadow = existing.name.span;
                     let own_def = existing.file == file;
-                    let msg = format!("pattern `{}` hides an imported pattern of the same name", def.name.node);
+                    let msg = format!(
+                        "pattern `{}` hides an imported pattern of the same name",
+                        def.name.node
+                    );
                     let d = if own_def {
                         Diagnostic::warning(codes::SHADOWED_PATTERN, shadow, msg)
                             .with_label(at, "imported here")
                             .with_help("rename it, or import only the patterns you need")
                     } else {
-                        Diagnostic::warning(codes::SHADOWED_PATTERN, at, format!("this import of `{}` replaces an earlier one", def.name.node))
-                            .with_label(shadow, "the earlier one is defined here")
+                        Diagnostic::warning(
+                            codes::SHADOWED_PATTERN,
+                            at,
+                            format!("this import of `{}` replaces an earlier one", def.name.node),
+                        )
+                        .with_label(shadow, "the earlier one is defined here")
                     };
                     self.report(d);
                     if own_def {
@@ -212,7 +255,11 @@ impl Ctx {
             }
             (p.canonicalize().unwrap_or_else(|_| p.clone()), Some(p))
         };
-        if let Some(pos) = self.loading.iter().position(|(f, _)| self.identity(*f) == key) {
+        if let Some(pos) = self
+            .loading
+            .iter()
+            .position(|(f, _)| self.identity(*f) == key)
+        {
             return Err(self.cycle(pos, path));
         }
         if let Some(id) = self.module_ids.get(&key) {
@@ -222,7 +269,10 @@ impl Ctx {
             let d = Diagnostic::error(
                 codes::INCLUDE_TOO_DEEP,
                 path.span,
-                format!("`use` nests deeper than {} files", self.limits.max_include_depth),
+                format!(
+                    "`use` nests deeper than {} files",
+                    self.limits.max_include_depth
+                ),
             )
             .with_help("a chain of uses this long is probably a mistake; flatten it");
             return Err(self.abort(d));
@@ -230,14 +280,22 @@ impl Ctx {
         let file = match disk {
             None => {
                 let stem = &path.node["std/".len()..];
-                let text = crate::stdlib::MODULES.iter().find(|(s, _)| *s == stem).map(|(_, t)| *t).unwrap_or("");
+                let text = crate::stdlib::MODULES
+                    .iter()
+                    .find(|(s, _)| *s == stem)
+                    .map(|(_, t)| *t)
+                    .unwrap_or("");
                 SourceFile::new(path.node.clone(), None, text)
             }
             Some(p) => match std::fs::read_to_string(&p) {
                 Ok(text) => SourceFile::new(p.display().to_string(), Some(p), text),
                 Err(e) => {
-                    let d = Diagnostic::error(codes::UNREADABLE_FILE, path.span, format!("cannot read `{}`", path.node))
-                        .with_note(format!("{}: {e}", p.display()));
+                    let d = Diagnostic::error(
+                        codes::UNREADABLE_FILE,
+                        path.span,
+                        format!("cannot read `{}`", path.node),
+                    )
+                    .with_note(format!("{}: {e}", p.display()));
                     return Err(self.report(d));
                 }
             },
@@ -251,7 +309,10 @@ impl Ctx {
     }
 
     fn unknown_std(&mut self, path: &Spanned<String>) -> Stop {
-        let names: Vec<String> = crate::stdlib::MODULES.iter().map(|(s, _)| format!("std/{s}")).collect();
+        let names: Vec<String> = crate::stdlib::MODULES
+            .iter()
+            .map(|(s, _)| format!("std/{s}"))
+            .collect();
         let mut d = Diagnostic::error(
             codes::MODULE_NOT_FOUND,
             path.span,
@@ -259,7 +320,11 @@ impl Ctx {
         )
         .with_note(format!(
             "the standard modules are: {}",
-            if names.is_empty() { "none".into() } else { names.join(", ") }
+            if names.is_empty() {
+                "none".into()
+            } else {
+                names.join(", ")
+            }
         ));
         if let Some(best) = did_you_mean(&path.node, names.iter().map(String::as_str)) {
             d = d.with_help(format!("did you mean `{best}`?"));
@@ -273,9 +338,13 @@ impl Ctx {
             .map(|(f, _)| format!("`{}`", self.sources.get(*f).name))
             .collect();
         chain.push(format!("`{}`", self.sources.get(self.loading[pos].0).name));
-        let mut d = Diagnostic::error(codes::INCLUDE_CYCLE, path.span, "these files use each other in a cycle")
-            .with_primary_label("this `use` closes the cycle")
-            .with_note(format!("the chain: {}", chain.join(" uses ")));
+        let mut d = Diagnostic::error(
+            codes::INCLUDE_CYCLE,
+            path.span,
+            "these files use each other in a cycle",
+        )
+        .with_primary_label("this `use` closes the cycle")
+        .with_note(format!("the chain: {}", chain.join(" uses ")));
         for (_, at) in self.loading[pos + 1..].iter() {
             if let Some(at) = at {
                 d = d.with_label(*at, "used here");
@@ -297,7 +366,10 @@ impl Ctx {
     fn module_top(&mut self, program: &Program) -> Result<(), Stop> {
         for s in &program.items {
             match &s.node {
-                StmtKind::Let { .. } => self.exec(s).or_else(|e| if e == Stop::Abort { Err(e) } else { Ok(()) })?,
+                StmtKind::Let { .. } => {
+                    self.exec(s)
+                        .or_else(|e| if e == Stop::Abort { Err(e) } else { Ok(()) })?
+                }
                 StmtKind::Use { .. } | StmtKind::Pattern { .. } | StmtKind::Error => {}
                 StmtKind::Units(_) | StmtKind::Skills(_) | StmtKind::Settings { .. } => {
                     let _ = self.header_stmt(&s.node, s.span);
@@ -308,7 +380,9 @@ impl Ctx {
                         s.span,
                         "a used file may only define patterns and variables",
                     )
-                    .with_help("put cuts and calls inside a `pattern`, and call it from the main file");
+                    .with_help(
+                        "put cuts and calls inside a `pattern`, and call it from the main file",
+                    );
                     self.report(d);
                 }
             }

@@ -65,7 +65,13 @@ pub fn evaluate_path(path: &Path) -> Evaluated {
                 let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
                 evaluate_file(file, dir, EvalLimits::default())
             }
-            Err(e) => unreadable(name, format!("it is not UTF-8 text (invalid byte at {})", e.utf8_error().valid_up_to())),
+            Err(e) => unreadable(
+                name,
+                format!(
+                    "it is not UTF-8 text (invalid byte at {})",
+                    e.utf8_error().valid_up_to()
+                ),
+            ),
         },
         Err(e) => unreadable(name, e.to_string()),
     }
@@ -74,16 +80,26 @@ pub fn evaluate_path(path: &Path) -> Evaluated {
 fn unreadable(name: String, why: String) -> Evaluated {
     let mut sources = SourceMap::new();
     let id = sources.add(SourceFile::new(name.clone(), None, ""));
-    let d = Diagnostic::error(codes::UNREADABLE_FILE, crate::span::Span::new(id, 0..0), format!("cannot read `{name}`"))
-        .with_note(why);
-    Evaluated { sources, drawing: None, diagnostics: vec![d] }
+    let d = Diagnostic::error(
+        codes::UNREADABLE_FILE,
+        crate::span::Span::new(id, 0..0),
+        format!("cannot read `{name}`"),
+    )
+    .with_note(why);
+    Evaluated {
+        sources,
+        drawing: None,
+        diagnostics: vec![d],
+    }
 }
 
 /// Evaluates `text` named `name`; `use` paths are relative to `base_dir` (default: the
 /// current directory).
 pub fn evaluate_source(name: &str, text: &str, base_dir: Option<&Path>) -> Evaluated {
     let file = SourceFile::new(name, None, text);
-    let dir = base_dir.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
+    let dir = base_dir
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
     evaluate_file(file, dir, EvalLimits::default())
 }
 
@@ -102,15 +118,30 @@ pub fn evaluate_file(file: SourceFile, base_dir: PathBuf, limits: EvalLimits) ->
     if !has_errors(&ctx.diags) {
         warn_unused(&mut ctx);
     }
-    let drawing = (!has_errors(&ctx.diags)).then(|| Drawing { settings, cuts });
+    let drawing = (!has_errors(&ctx.diags)).then_some(Drawing { settings, cuts });
     let mut diagnostics = ctx.diags;
     // Stable order: by file, then position; errors before warnings at one place.
-    diagnostics.sort_by_key(|d| (d.span.file, d.span.start, d.span.end, d.severity != Severity::Error));
-    Evaluated { sources: ctx.sources, drawing, diagnostics }
+    diagnostics.sort_by_key(|d| {
+        (
+            d.span.file,
+            d.span.start,
+            d.span.end,
+            d.severity != Severity::Error,
+        )
+    });
+    Evaluated {
+        sources: ctx.sources,
+        drawing,
+        diagnostics,
+    }
 }
 
 fn warn_unused(ctx: &mut Ctx) {
-    let unused: Vec<_> = ctx.scopes.unused().map(|(s, n, k)| (s, n.to_string(), k)).collect();
+    let unused: Vec<_> = ctx
+        .scopes
+        .unused()
+        .map(|(s, n, k)| (s, n.to_string(), k))
+        .collect();
     for (span, name, kind) in unused {
         let (code, what) = match kind {
             BindKind::Param => (codes::UNUSED_PARAMETER, "parameter"),

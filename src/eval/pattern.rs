@@ -32,7 +32,9 @@ pub struct PatternDef {
 impl Ctx {
     /// True if a pattern called `name` is visible in the running file.
     pub fn pattern_visible(&self, name: &str) -> bool {
-        self.modules.get(&self.file).is_some_and(|m| m.patterns.contains_key(name))
+        self.modules
+            .get(&self.file)
+            .is_some_and(|m| m.patterns.contains_key(name))
     }
 
     fn unknown_pattern(&mut self, name: &Spanned<String>) -> Stop {
@@ -56,30 +58,53 @@ impl Ctx {
         } else if let Some(best) = did_you_mean(&name.node, visible.iter().map(String::as_str)) {
             d = d.with_help(format!("did you mean `{best}`?"));
         } else if super::builtins::is_builtin(&name.node) {
-            d = d.with_help(format!("`{}` is a function: use it inside an expression", name.node));
+            d = d.with_help(format!(
+                "`{}` is a function: use it inside an expression",
+                name.node
+            ));
         }
         self.report(d)
     }
 
     /// Runs a pattern call statement.
     pub fn call_pattern(&mut self, name: &Spanned<String>, args: &[CallArg], span: Span) -> R<()> {
-        let Some(def) = self.modules.get(&self.file).and_then(|m| m.patterns.get(&name.node)).cloned() else {
+        let Some(def) = self
+            .modules
+            .get(&self.file)
+            .and_then(|m| m.patterns.get(&name.node))
+            .cloned()
+        else {
+            if self
+                .modules
+                .get(&self.file)
+                .is_some_and(|m| m.broken.contains(&name.node))
+            {
+                return Err(Stop::Skip);
+            }
             return Err(self.unknown_pattern(name));
         };
         if self.chain.len() >= self.limits.max_call_depth {
             let d = Diagnostic::error(
                 codes::RECURSION_TOO_DEEP,
                 span,
-                format!("pattern calls nest deeper than {}", self.limits.max_call_depth),
+                format!(
+                    "pattern calls nest deeper than {}",
+                    self.limits.max_call_depth
+                ),
             )
-            .with_help("a recursive pattern needs a condition that stops it, e.g. `if depth > 0 { ... }`");
+            .with_help(
+                "a recursive pattern needs a condition that stops it, e.g. `if depth > 0 { ... }`",
+            );
             return Err(self.abort(d));
         }
         if self.counts.calls >= self.limits.max_calls {
             let d = Diagnostic::error(
                 codes::TOO_MANY_CALLS,
                 span,
-                format!("the program makes more than {} pattern calls", self.limits.max_calls),
+                format!(
+                    "the program makes more than {} pattern calls",
+                    self.limits.max_calls
+                ),
             )
             .with_help("check recursion and loops that call patterns");
             return Err(self.abort(d));
@@ -89,7 +114,10 @@ impl Ctx {
         let old_file = self.file;
         let barrier = self.scopes.enter_call();
         self.file = def.file;
-        self.chain.push(CallFrame { pattern: def.name.node.clone(), span });
+        self.chain.push(CallFrame {
+            pattern: def.name.node.clone(),
+            span,
+        });
         let r = self.run_body(&def, values, span);
         self.chain.pop();
         self.file = old_file;
@@ -109,10 +137,20 @@ impl Ctx {
         let mut failed = false;
         let mut positional = 0;
         let list = || -> String {
-            def.params.iter().map(|p| p.name.node.as_str()).collect::<Vec<_>>().join(", ")
+            def.params
+                .iter()
+                .map(|p| p.name.node.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
         };
+        let mut named_seen = false;
         for arg in args {
             let (idx, expr, at) = match arg {
+                CallArg::Positional(_) if named_seen => {
+                    // The parser reported a positional argument after a named one.
+                    failed = true;
+                    continue;
+                }
                 CallArg::Positional(e) => {
                     let i = positional;
                     positional += 1;
@@ -120,9 +158,16 @@ impl Ctx {
                         let d = Diagnostic::error(
                             codes::DUPLICATE_ARGUMENT,
                             e.span,
-                            format!("`{}` takes {n} argument{}, this is one too many", name.node, if n == 1 { "" } else { "s" }),
+                            format!(
+                                "`{}` takes {n} argument{}, this is one too many",
+                                name.node,
+                                if n == 1 { "" } else { "s" }
+                            ),
                         )
-                        .with_label(def.name.span, format!("`{}` is defined here", def.name.node))
+                        .with_label(
+                            def.name.span,
+                            format!("`{}` is defined here", def.name.node),
+                        )
                         .with_note(format!("parameters: {}", list()));
                         self.report(d);
                         failed = true;
@@ -131,14 +176,20 @@ impl Ctx {
                     (i, e, e.span)
                 }
                 CallArg::Named(na) => {
-                    let Some(i) = def.params.iter().position(|p| p.name.node == na.name.node) else {
-                        let names: Vec<&str> = def.params.iter().map(|p| p.name.node.as_str()).collect();
+                    named_seen = true;
+                    let Some(i) = def.params.iter().position(|p| p.name.node == na.name.node)
+                    else {
+                        let names: Vec<&str> =
+                            def.params.iter().map(|p| p.name.node.as_str()).collect();
                         let mut d = Diagnostic::error(
                             codes::UNKNOWN_PARAMETER,
                             na.name.span,
                             format!("`{}` has no parameter `{}`", name.node, na.name.node),
                         )
-                        .with_label(def.name.span, format!("`{}` is defined here", def.name.node))
+                        .with_label(
+                            def.name.span,
+                            format!("`{}` is defined here", def.name.node),
+                        )
                         .with_note(format!("parameters: {}", list()));
                         if let Some(best) = did_you_mean(&na.name.node, names.iter().copied()) {
                             d = d.with_help(format!("did you mean `{best}`?"));
@@ -175,16 +226,27 @@ impl Ctx {
             .map(|(p, _)| p)
             .collect();
         if !missing.is_empty() && !failed {
-            let names: Vec<String> = missing.iter().map(|p| format!("`{}`", p.name.node)).collect();
+            let names: Vec<String> = missing
+                .iter()
+                .map(|p| format!("`{}`", p.name.node))
+                .collect();
             let mut d = Diagnostic::error(
                 codes::MISSING_ARGUMENT,
                 name.span,
-                format!("missing argument{} {} in this call of `{}`", if names.len() == 1 { "" } else { "s" }, names.join(", "), name.node),
+                format!(
+                    "missing argument{} {} in this call of `{}`",
+                    if names.len() == 1 { "" } else { "s" },
+                    names.join(", "),
+                    name.node
+                ),
             );
             for p in &missing {
                 d = d.with_label(p.name.span, "this parameter has no default");
             }
-            d = d.with_help(format!("pass it by name, e.g. `{}({}=...)`", name.node, missing[0].name.node));
+            d = d.with_help(format!(
+                "pass it by name, e.g. `{}({}=...)`",
+                name.node, missing[0].name.node
+            ));
             self.report(d);
             return Err(Stop::Skip);
         }

@@ -171,6 +171,7 @@ mod tests {
         s.push();
         s.bind(&mut g, b("x", 2.0, 2), BindKind::Let);
         s.bind(&mut g, b("y", 3.0, 4), BindKind::Let);
+        s.bind(&mut g, b("z", 4.0, 6), BindKind::Let);
         assert_eq!(get(&mut s, &g, "x"), Some(2.0));
         let old = s.enter_call();
         assert_eq!(get(&mut s, &g, "y"), None);
@@ -179,6 +180,6 @@ mod tests {
         s.pop();
         assert_eq!(get(&mut s, &g, "x"), Some(1.0));
         let unused: Vec<_> = s.unused().map(|(_, n, _)| n.to_string()).collect();
-        assert_eq!(unused, vec!["x".to_string()]);
+        assert_eq!(unused, vec!["y".to_string(), "z".to_string()]);
     }
 }

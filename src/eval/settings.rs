@@ -55,7 +55,13 @@ pub struct Spec {
 }
 
 const fn spec(name: &'static str, kind: Kind, min: f64, min_open: bool, max: f64) -> Spec {
-    Spec { name, kind, min, min_open, max }
+    Spec {
+        name,
+        kind,
+        min,
+        min_open,
+        max,
+    }
 }
 
 const MM: f64 = 1e-3;
@@ -205,7 +211,11 @@ impl Ctx {
     }
 
     fn check_range(&mut self, spec: &Spec, v: f64, n: Number, span: Span) -> R<()> {
-        let low_ok = if spec.min_open { v > spec.min } else { v >= spec.min };
+        let low_ok = if spec.min_open {
+            v > spec.min
+        } else {
+            v >= spec.min
+        };
         if low_ok && v <= spec.max {
             Ok(())
         } else {
@@ -279,7 +289,11 @@ impl Ctx {
                         format!("`{}` must be a whole number", spec.name),
                     )
                     .with_primary_label(format!("this is {}", fmt_number(n, self.units)))
-                    .with_help(format!("`{}` must be {}", spec.name, self.range_text(spec)));
+                    .with_help(format!(
+                        "`{}` must be {}",
+                        spec.name,
+                        self.range_text(spec)
+                    ));
                     return Err(self.report(d));
                 }
                 self.check_range(spec, n.value, n, e.span)?;
@@ -294,7 +308,12 @@ impl Ctx {
         if let ExprKind::Var(name) = &e.node {
             let bound = self
                 .scopes
-                .visible_names(self.modules.get(&self.file).map(|m| &m.globals).unwrap_or(&Vec::new()))
+                .visible_names(
+                    self.modules
+                        .get(&self.file)
+                        .map(|m| &m.globals)
+                        .unwrap_or(&Vec::new()),
+                )
                 .any(|n| n == name);
             if !bound {
                 return Ok(name.clone());

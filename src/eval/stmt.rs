@@ -45,7 +45,11 @@ impl Ctx {
                 if self.scopes.at_top() && self.chain.is_empty() {
                     return Ok(());
                 }
-                let what = if matches!(s.node, StmtKind::Use { .. }) { "`use`" } else { "a `pattern` definition" };
+                let what = if matches!(s.node, StmtKind::Use { .. }) {
+                    "`use`"
+                } else {
+                    "a `pattern` definition"
+                };
                 let d = Diagnostic::error(
                     codes::HEADER_NOT_TOP_LEVEL,
                     s.span,
@@ -62,10 +66,19 @@ impl Ctx {
                 self.bind(name, v.ok(), BindKind::Let);
                 Ok(())
             }
-            StmtKind::For { var, start, end, inclusive, step, body } => {
-                self.for_stmt(var, start, end, *inclusive, step.as_ref(), body)
-            }
-            StmtKind::If { cond, then, otherwise } => {
+            StmtKind::For {
+                var,
+                start,
+                end,
+                inclusive,
+                step,
+                body,
+            } => self.for_stmt(var, start, end, *inclusive, step.as_ref(), body),
+            StmtKind::If {
+                cond,
+                then,
+                otherwise,
+            } => {
                 if self.expect_bool(cond)? {
                     self.exec_block(then)
                 } else if let Some(b) = otherwise {
@@ -76,17 +89,57 @@ impl Ctx {
             }
             StmtKind::Call { name, args, .. } => self.call_pattern(name, args, s.span),
             StmtKind::Transform { transform, body } => self.transform_stmt(transform, body),
-            StmtKind::Cut { geometry, overrides } => self.cut_stmt(geometry, overrides, s.span),
+            StmtKind::Cut {
+                geometry,
+                overrides,
+            } => self.cut_stmt(geometry, overrides, s.span),
             StmtKind::Block(b) => self.exec_block(b),
-            StmtKind::Error => Ok(()),
+            StmtKind::Error => {
+                // The parser reported it. If it was a `let` or `for`, its name is still
+                // bound (poisoned) so that its uses do not report again.
+                if let Some(("let" | "for", name)) = self.error_stmt_head(s.span) {
+                    let name = Spanned::new(name, s.span);
+                    self.bind(&name, None, BindKind::Loop);
+                }
+                Ok(())
+            }
         }
+    }
+
+    /// The keyword and name a statement that failed to parse begins with
+    /// (`let x = ...`, `for i in ...`, `pattern p(...`), if any.
+    pub fn error_stmt_head(&self, span: crate::span::Span) -> Option<(&'static str, String)> {
+        let text = self.sources.get(span.file).text.get(span.range())?;
+        let mut words = text
+            .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .filter(|w| !w.is_empty());
+        let kw = match words.next()? {
+            "let" => "let",
+            "for" => "for",
+            "pattern" => "pattern",
+            _ => return None,
+        };
+        let name = words.next()?;
+        let ok = name
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_alphabetic() || c == '_');
+        ok.then(|| (kw, name.to_string()))
     }
 
     /// Binds `name` in the innermost scope (the file's globals at top level).
     pub fn bind(&mut self, name: &Spanned<String>, value: Option<Value>, kind: BindKind) {
-        let b = Binding { name: name.node.clone(), value, span: name.span };
+        let b = Binding {
+            name: name.node.clone(),
+            value,
+            span: name.span,
+        };
         let file = self.file;
-        let globals = &mut self.modules.get_mut(&file).expect("the running file is loaded").globals;
+        let globals = &mut self
+            .modules
+            .get_mut(&file)
+            .expect("the running file is loaded")
+            .globals;
         self.scopes.bind(globals, b, kind);
     }
 
@@ -134,15 +187,26 @@ impl Ctx {
                 }
                 let towards = b.value - a.value;
                 if n.value == 0.0 || (towards != 0.0 && towards.signum() != n.value.signum()) {
-                    let why = if n.value == 0.0 { "the step is zero" } else { "the step points away from the end" };
-                    let d = Diagnostic::error(codes::BAD_STEP, e.span, format!("this loop never reaches its end: {why}"))
-                        .with_primary_label(format!("step {}", fmt_number(n, self.units)))
-                        .with_label(start.span.to(end.span), format!(
+                    let why = if n.value == 0.0 {
+                        "the step is zero"
+                    } else {
+                        "the step points away from the end"
+                    };
+                    let d = Diagnostic::error(
+                        codes::BAD_STEP,
+                        e.span,
+                        format!("this loop never reaches its end: {why}"),
+                    )
+                    .with_primary_label(format!("step {}", fmt_number(n, self.units)))
+                    .with_label(
+                        start.span.to(end.span),
+                        format!(
                             "the range runs from {} to {}",
                             fmt_number(a, self.units),
                             fmt_number(b, self.units)
-                        ))
-                        .with_help("use a step with the sign of `end - start`");
+                        ),
+                    )
+                    .with_help("use a step with the sign of `end - start`");
                     return Err(self.report(d));
                 }
                 n
@@ -165,7 +229,10 @@ impl Ctx {
         };
         let range_span = start.span.to(end.span);
         let count = range_count(a.value, b.value, step_n.value, inclusive);
-        let left = self.limits.max_iterations.saturating_sub(self.counts.iterations);
+        let left = self
+            .limits
+            .max_iterations
+            .saturating_sub(self.counts.iterations);
         let count = match count {
             Some(n) if n <= left as f64 => n as u64,
             _ => {
@@ -234,17 +301,26 @@ impl Ctx {
                 let (f, p) = (f?, p?);
                 let (kx, ky) = match &f {
                     Value::Number(n) if n.dim.is_none() => (n.value, n.value),
-                    Value::Point(c) if c.len() == 2 && c.iter().all(|n| n.dim.is_none()) => (c[0].value, c[1].value),
+                    Value::Point(c) if c.len() == 2 && c.iter().all(|n| n.dim.is_none()) => {
+                        (c[0].value, c[1].value)
+                    }
                     v => {
-                        let msg = format!("`scale` takes a plain number or a pair `(kx, ky)`, found {}", v.kind());
+                        let msg = format!(
+                            "`scale` takes a plain number or a pair `(kx, ky)`, found {}",
+                            v.kind()
+                        );
                         let d = Diagnostic::error(codes::WRONG_TYPE, factor.span, msg)
                             .with_help("a scale factor has no unit: `scale 2` or `scale (1, 0.5)`");
                         return Err(self.report(d));
                     }
                 };
                 if kx == 0.0 || ky == 0.0 {
-                    let d = Diagnostic::error(codes::DEGENERATE_TRANSFORM, factor.span, "a scale by zero collapses the drawing")
-                        .with_help("use a factor other than 0 (negative factors mirror)");
+                    let d = Diagnostic::error(
+                        codes::DEGENERATE_TRANSFORM,
+                        factor.span,
+                        "a scale by zero collapses the drawing",
+                    )
+                    .with_help("use a factor other than 0 (negative factors mirror)");
                     return Err(self.report(d));
                 }
                 Affine2::scale(kx, ky, p)

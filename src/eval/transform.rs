@@ -16,7 +16,10 @@ pub struct TransformStack {
 impl TransformStack {
     /// The product of all active blocks (identity when none).
     pub fn current(&self) -> Affine2 {
-        self.frames.last().copied().unwrap_or_else(Affine2::identity)
+        self.frames
+            .last()
+            .copied()
+            .unwrap_or_else(Affine2::identity)
     }
 
     /// Enters a block with map `t`.
