@@ -22,6 +22,7 @@ pub mod library;
 pub mod mixture;
 pub mod motion;
 pub mod promp;
+pub mod robot;
 pub mod span;
 pub mod stdlib;
 pub mod syntax;

@@ -1,0 +1,211 @@
+//! Franka Research 3 kinematics: the published modified (Craig) Denavit–Hartenberg
+//! parameters, forward kinematics to the flange, the geometric Jacobian and the
+//! conservative joint position limits.
+//!
+//! Source: Franka's "Robot and interface specifications" (FR3 kinematic table and the
+//! conservative joint position limits). Each row `i` maps frame `i-1` to frame `i` as
+//! `RotX(alpha) * TransX(a) * RotZ(theta_i) * TransZ(d)`, so joint `i` turns about the
+//! z-axis of frame `i`, whose origin lies on that axis. The flange frame is frame 7
+//! moved 0.107 m along its z-axis.
+
+use nalgebra::{Isometry3, Matrix6x1, Point3, SMatrix, Translation3, UnitQuaternion, Vector3};
+use std::f64::consts::FRAC_PI_2;
+
+/// Number of joints of the arm.
+pub const DOF: usize = 7;
+
+/// A joint configuration (rad).
+pub type Joints = [f64; DOF];
+
+/// One row of the modified DH table: `(a, d, alpha)` in metres and radians.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DhRow {
+    /// Link length along the previous x-axis (m).
+    pub a: f64,
+    /// Link offset along the joint's z-axis (m).
+    pub d: f64,
+    /// Link twist about the previous x-axis (rad).
+    pub alpha: f64,
+}
+
+/// The FR3's modified DH table, joints 1 to 7.
+pub const DH: [DhRow; DOF] = [
+    DhRow {
+        a: 0.0,
+        d: 0.333,
+        alpha: 0.0,
+    },
+    DhRow {
+        a: 0.0,
+        d: 0.0,
+        alpha: -FRAC_PI_2,
+    },
+    DhRow {
+        a: 0.0,
+        d: 0.316,
+        alpha: FRAC_PI_2,
+    },
+    DhRow {
+        a: 0.0825,
+        d: 0.0,
+        alpha: FRAC_PI_2,
+    },
+    DhRow {
+        a: -0.0825,
+        d: 0.384,
+        alpha: -FRAC_PI_2,
+    },
+    DhRow {
+        a: 0.0,
+        d: 0.0,
+        alpha: FRAC_PI_2,
+    },
+    DhRow {
+        a: 0.088,
+        d: 0.0,
+        alpha: FRAC_PI_2,
+    },
+];
+
+/// Distance from frame 7 to the flange along its z-axis (m).
+pub const FLANGE_D: f64 = 0.107;
+
+/// Conservative lower joint position limits of the FR3 (rad).
+pub const Q_MIN: Joints = [-2.3093, -1.5133, -2.4937, -2.7478, -2.4800, 0.8521, -2.6895];
+
+/// Conservative upper joint position limits of the FR3 (rad).
+pub const Q_MAX: Joints = [2.3093, 1.5133, 2.4937, -0.4461, 2.4800, 4.2094, 2.6895];
+
+/// Franka's "ready" posture, used as the neutral posture the IK is biased toward.
+pub const READY: Joints = [
+    0.0,
+    -std::f64::consts::FRAC_PI_4,
+    0.0,
+    -3.0 * std::f64::consts::FRAC_PI_4,
+    0.0,
+    FRAC_PI_2,
+    std::f64::consts::FRAC_PI_4,
+];
+
+/// Whether every joint lies within the conservative limits.
+pub fn within_limits(q: &Joints) -> bool {
+    q.iter()
+        .zip(Q_MIN.iter().zip(Q_MAX.iter()))
+        .all(|(&v, (&lo, &hi))| v >= lo && v <= hi)
+}
+
+/// The transform of one DH row for joint angle `theta`.
+fn row_transform(row: &DhRow, theta: f64) -> Isometry3<f64> {
+    let rx = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), row.alpha);
+    let rz = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta);
+    // RotX(alpha) * TransX(a) * RotZ(theta) * TransZ(d)
+    let t = rx * Vector3::new(row.a, 0.0, 0.0) + (rx * rz) * Vector3::new(0.0, 0.0, row.d);
+    Isometry3::from_parts(Translation3::from(t), rx * rz)
+}
+
+/// The frames of joints 1..=7 (each joint turns about its frame's z-axis) and the flange,
+/// all in the robot base frame.
+pub fn frames(q: &Joints) -> ([Isometry3<f64>; DOF], Isometry3<f64>) {
+    let mut out = [Isometry3::identity(); DOF];
+    let mut t = Isometry3::identity();
+    for (i, row) in DH.iter().enumerate() {
+        t *= row_transform(row, q[i]);
+        out[i] = t;
+    }
+    let flange = t * Translation3::new(0.0, 0.0, FLANGE_D);
+    (out, flange)
+}
+
+/// Forward kinematics: the flange pose `O_T_F` in the base frame.
+pub fn flange_pose(q: &Joints) -> Isometry3<f64> {
+    frames(q).1
+}
+
+/// Forward kinematics of a point rigidly attached to the flange: the pose
+/// `O_T_F * f_t_ee` (e.g. the tool centre point, `O_T_EE`).
+pub fn tool_pose(q: &Joints, f_t_ee: &Isometry3<f64>) -> Isometry3<f64> {
+    flange_pose(q) * f_t_ee
+}
+
+/// The tool pose and the 6x7 geometric Jacobian (linear rows first, then angular) of
+/// the point `O_T_F * f_t_ee`, both in the base frame.
+pub fn pose_and_jacobian(
+    q: &Joints,
+    f_t_ee: &Isometry3<f64>,
+) -> (Isometry3<f64>, SMatrix<f64, 6, DOF>) {
+    let (fr, flange) = frames(q);
+    let tool = flange * f_t_ee;
+    let p = tool.translation.vector;
+    let mut j = SMatrix::<f64, 6, DOF>::zeros();
+    for (i, f) in fr.iter().enumerate() {
+        let z = f.rotation * Vector3::z();
+        let o = f.transform_point(&Point3::origin()).coords;
+        let lin = z.cross(&(p - o));
+        let col = Matrix6x1::new(lin.x, lin.y, lin.z, z.x, z.y, z.z);
+        j.set_column(i, &col);
+    }
+    (tool, j)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix3;
+
+    #[test]
+    fn zero_pose_flange_is_straight_up() {
+        let f = flange_pose(&[0.0; DOF]);
+        let p = f.translation.vector;
+        // 0.333 + 0.316 + 0.384 - 0.107 = 0.926 m up, 0.088 m forward.
+        assert!((p - Vector3::new(0.088, 0.0, 0.926)).norm() < 1e-9, "{p}");
+        // The flange points straight down.
+        let z = f.rotation * Vector3::z();
+        assert!((z - Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-9, "{z}");
+    }
+
+    #[test]
+    fn ready_pose_with_franka_hand_matches_libfranka() {
+        // Franka's hand: F_T_EE = RotZ(-pi/4), 0.1034 m along the flange axis. In the
+        // ready posture libfranka reports O_T_EE = diag(1, -1, -1) at (0.3069, 0, 0.4869).
+        let hand = Isometry3::from_parts(
+            Translation3::new(0.0, 0.0, 0.1034),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -std::f64::consts::FRAC_PI_4),
+        );
+        let t = tool_pose(&READY, &hand);
+        let p = t.translation.vector;
+        assert!(
+            (p - Vector3::new(0.30689, 0.0, 0.48688)).norm() < 2e-5,
+            "{p}"
+        );
+        let r: Matrix3<f64> = t.rotation.to_rotation_matrix().into_inner();
+        let expect = Matrix3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
+        assert!((r - expect).norm() < 1e-9, "{r}");
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let f_t_ee = Isometry3::translation(0.01, 0.02, 0.15);
+        let q = [0.3, -0.5, 0.2, -2.0, 0.1, 1.8, 0.4];
+        let (t0, j) = pose_and_jacobian(&q, &f_t_ee);
+        let h = 1e-7;
+        for i in 0..DOF {
+            let mut qh = q;
+            qh[i] += h;
+            let t1 = tool_pose(&qh, &f_t_ee);
+            let dp = (t1.translation.vector - t0.translation.vector) / h;
+            let dr = (t1.rotation * t0.rotation.inverse()).scaled_axis() / h;
+            for k in 0..3 {
+                assert!((dp[k] - j[(k, i)]).abs() < 1e-5, "lin {i} {k}");
+                assert!((dr[k] - j[(k + 3, i)]).abs() < 1e-5, "ang {i} {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn limits_hold_ready_and_reject_outside() {
+        assert!(within_limits(&READY));
+        let mut q = READY;
+        q[3] = -0.2;
+        assert!(!within_limits(&q));
+    }
+}
