@@ -7,13 +7,15 @@
 //! them back in either supported layout, byte for byte deterministic. Malformed input is
 //! a typed [`DemoError`] naming the file and line. [`prepare`] turns a loaded set into
 //! phase-aligned state vectors in each cut's local frame ([`frame`]), ready for
-//! regression onto the ProMP basis.
+//! regression onto the ProMP basis. [`synth`] generates the synthetic set the built-in
+//! library is learned from.
 
 pub mod error;
 pub mod frame;
 pub mod io;
 pub mod prepare;
 mod resample;
+pub mod synth;
 pub mod writer;
 
 pub use error::DemoError;

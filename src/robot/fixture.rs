@@ -3,8 +3,12 @@
 //!
 //! Model: the gouge's shaft is a straight line through the flange centre, pitched away
 //! from the flange axis by `pitch` about an axis in the flange plane (the flange x-axis
-//! turned by `spin` about the flange axis); the tool centre point (the middle of the
-//! cutting edge) lies on that line, `edge_distance` from the flange centre. The tool
+//! turned by `spin` about the flange axis), leaning toward the flange's +y (for zero
+//! spin); the tool centre point (the middle of the cutting edge) lies on that line,
+//! `edge_distance` from the flange centre. The flange axis is then
+//! `cos(pitch) z - sin(pitch) y` in tool axes: with the sweep's opening (y) up and the
+//! shaft 20 degrees below horizontal, the flange faces 10 degrees from straight down,
+//! the posture the arm holds most comfortably. The tool
 //! frame follows DESIGN.md: z along the shaft toward the edge, x across the blade (the
 //! pitch axis), y completing a right-handed frame. The default (60 degrees, 150 mm)
 //! is DESIGN.md's: with it the FR3 holds carving poses at nearly every heading.
@@ -28,7 +32,7 @@ impl Default for GougeFixture {
         GougeFixture {
             pitch: 60f64.to_radians(),
             edge_distance: 0.150,
-            spin: 0.0,
+            spin: 45f64.to_radians(),
         }
     }
 }
@@ -37,7 +41,7 @@ impl GougeFixture {
     /// The flange to tool centre point transform `F_T_EE`.
     pub fn f_t_ee(&self) -> Isometry3<f64> {
         let rot = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.spin)
-            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), self.pitch);
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -self.pitch);
         let tcp = rot * Vector3::new(0.0, 0.0, self.edge_distance);
         Isometry3::from_parts(Translation3::from(tcp), rot)
     }
@@ -66,9 +70,14 @@ mod tests {
         // The shaft is 60 degrees from the flange axis and runs through the TCP.
         assert!((z.z.acos().to_degrees() - 60.0).abs() < 1e-9);
         assert!((p.normalize() - z).norm() < 1e-12);
-        // x stays in the flange plane (the pitch axis).
+        // x stays in the flange plane (the pitch axis); the shaft leans toward +y.
         let x = t.rotation * Vector3::x();
         assert!(x.z.abs() < 1e-12);
+        assert!(z.y > 0.8);
+        // The flange axis in tool axes: cos(p) z - sin(p) y.
+        let fz = t.rotation.inverse() * Vector3::z();
+        let p = f.pitch;
+        assert!((fz - Vector3::new(0.0, -p.sin(), p.cos())).norm() < 1e-12);
         let m = f.f_t_ee_column_major();
         assert_eq!(m[15], 1.0);
         assert!((m[12] - p.x).abs() < 1e-15 && (m[14] - p.z).abs() < 1e-15);

@@ -8,7 +8,8 @@
 //! z-axis of frame `i`, whose origin lies on that axis. The flange frame is frame 7
 //! moved 0.107 m along its z-axis.
 
-use nalgebra::{Isometry3, Matrix6x1, Point3, SMatrix, Translation3, UnitQuaternion, Vector3};
+use super::raw::Raw;
+use nalgebra::Isometry3;
 use std::f64::consts::FRAC_PI_2;
 
 /// Number of joints of the arm.
@@ -94,55 +95,69 @@ pub fn within_limits(q: &Joints) -> bool {
         .all(|(&v, (&lo, &hi))| v >= lo && v <= hi)
 }
 
-/// The transform of one DH row for joint angle `theta`.
-fn row_transform(row: &DhRow, theta: f64) -> Isometry3<f64> {
-    let rx = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), row.alpha);
-    let rz = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta);
-    // RotX(alpha) * TransX(a) * RotZ(theta) * TransZ(d)
-    let t = rx * Vector3::new(row.a, 0.0, 0.0) + (rx * rz) * Vector3::new(0.0, 0.0, row.d);
-    Isometry3::from_parts(Translation3::from(t), rx * rz)
+/// The transform of one DH row for joint angle `theta`:
+/// `RotX(alpha) * TransX(a) * RotZ(theta) * TransZ(d)`.
+fn row_transform(row: &DhRow, theta: f64) -> Raw {
+    let (sa, ca) = row.alpha.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    Raw {
+        r: [
+            [ct, -st, 0.0],
+            [ca * st, ca * ct, -sa],
+            [sa * st, sa * ct, ca],
+        ],
+        p: [row.a, -sa * row.d, ca * row.d],
+    }
 }
 
-/// The frames of joints 1..=7 (each joint turns about its frame's z-axis) and the flange,
-/// all in the robot base frame.
-pub fn frames(q: &Joints) -> ([Isometry3<f64>; DOF], Isometry3<f64>) {
-    let mut out = [Isometry3::identity(); DOF];
-    let mut t = Isometry3::identity();
+/// The frames of joints 1..=7 (each joint turns about its frame's z-axis) and the
+/// flange, all in the robot base frame.
+pub fn frames_raw(q: &Joints) -> ([Raw; DOF], Raw) {
+    let mut out = [Raw::IDENTITY; DOF];
+    let mut t = Raw::IDENTITY;
     for (i, row) in DH.iter().enumerate() {
-        t *= row_transform(row, q[i]);
+        t = t.mul(&row_transform(row, q[i]));
         out[i] = t;
     }
-    let flange = t * Translation3::new(0.0, 0.0, FLANGE_D);
+    let flange = t.mul(&Raw {
+        r: Raw::IDENTITY.r,
+        p: [0.0, 0.0, FLANGE_D],
+    });
     (out, flange)
 }
 
 /// Forward kinematics: the flange pose `O_T_F` in the base frame.
 pub fn flange_pose(q: &Joints) -> Isometry3<f64> {
-    frames(q).1
+    frames_raw(q).1.to_iso()
 }
 
-/// Forward kinematics of a point rigidly attached to the flange: the pose
+/// Forward kinematics of a frame rigidly attached to the flange: the pose
 /// `O_T_F * f_t_ee` (e.g. the tool centre point, `O_T_EE`).
 pub fn tool_pose(q: &Joints, f_t_ee: &Isometry3<f64>) -> Isometry3<f64> {
-    flange_pose(q) * f_t_ee
+    frames_raw(q).1.mul(&Raw::from_iso(f_t_ee)).to_iso()
 }
 
-/// The tool pose and the 6x7 geometric Jacobian (linear rows first, then angular) of
-/// the point `O_T_F * f_t_ee`, both in the base frame.
-pub fn pose_and_jacobian(
-    q: &Joints,
-    f_t_ee: &Isometry3<f64>,
-) -> (Isometry3<f64>, SMatrix<f64, 6, DOF>) {
-    let (fr, flange) = frames(q);
-    let tool = flange * f_t_ee;
-    let p = tool.translation.vector;
-    let mut j = SMatrix::<f64, 6, DOF>::zeros();
+/// The 6x7 geometric Jacobian, `j[row][joint]`, linear rows first, then angular.
+pub type Jacobian = [[f64; DOF]; 6];
+
+/// The tool pose `O_T_F * f_t_ee` and its geometric Jacobian, both in the base frame.
+pub fn pose_and_jacobian(q: &Joints, f_t_ee: &Raw) -> (Raw, Jacobian) {
+    let (fr, flange) = frames_raw(q);
+    let tool = flange.mul(f_t_ee);
+    let p = tool.p;
+    let mut j = [[0.0; DOF]; 6];
     for (i, f) in fr.iter().enumerate() {
-        let z = f.rotation * Vector3::z();
-        let o = f.transform_point(&Point3::origin()).coords;
-        let lin = z.cross(&(p - o));
-        let col = Matrix6x1::new(lin.x, lin.y, lin.z, z.x, z.y, z.z);
-        j.set_column(i, &col);
+        let z = [f.r[0][2], f.r[1][2], f.r[2][2]];
+        let d = [p[0] - f.p[0], p[1] - f.p[1], p[2] - f.p[2]];
+        let lin = [
+            z[1] * d[2] - z[2] * d[1],
+            z[2] * d[0] - z[0] * d[2],
+            z[0] * d[1] - z[1] * d[0],
+        ];
+        for k in 0..3 {
+            j[k][i] = lin[k];
+            j[k + 3][i] = z[k];
+        }
     }
     (tool, j)
 }
@@ -150,7 +165,7 @@ pub fn pose_and_jacobian(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Matrix3;
+    use nalgebra::{Matrix3, Translation3, UnitQuaternion, Vector3};
 
     #[test]
     fn zero_pose_flange_is_straight_up() {
@@ -186,7 +201,8 @@ mod tests {
     fn jacobian_matches_finite_differences() {
         let f_t_ee = Isometry3::translation(0.01, 0.02, 0.15);
         let q = [0.3, -0.5, 0.2, -2.0, 0.1, 1.8, 0.4];
-        let (t0, j) = pose_and_jacobian(&q, &f_t_ee);
+        let (t0, j) = pose_and_jacobian(&q, &Raw::from_iso(&f_t_ee));
+        let t0 = t0.to_iso();
         let h = 1e-7;
         for i in 0..DOF {
             let mut qh = q;
@@ -195,8 +211,8 @@ mod tests {
             let dp = (t1.translation.vector - t0.translation.vector) / h;
             let dr = (t1.rotation * t0.rotation.inverse()).scaled_axis() / h;
             for k in 0..3 {
-                assert!((dp[k] - j[(k, i)]).abs() < 1e-5, "lin {i} {k}");
-                assert!((dr[k] - j[(k + 3, i)]).abs() < 1e-5, "ang {i} {k}");
+                assert!((dp[k] - j[k][i]).abs() < 1e-5, "lin {i} {k}");
+                assert!((dr[k] - j[k + 3][i]).abs() < 1e-5, "ang {i} {k}");
             }
         }
     }

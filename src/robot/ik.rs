@@ -3,8 +3,9 @@
 //! that follows a whole trajectory the way the arm would (each pose from the last one,
 //! no jumps), to decide whether a demonstration could have been held by the arm.
 
-use super::fr3::{self, Joints, DOF, Q_MAX, Q_MIN, READY};
-use nalgebra::{Isometry3, SMatrix, SVector};
+use super::fr3::{self, Jacobian, Joints, DOF, Q_MAX, Q_MIN, READY};
+use super::raw::{rotation_error, solve_spd6, Raw};
+use nalgebra::Isometry3;
 
 /// Tolerances and gains of the solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,10 +38,16 @@ impl Default for IkOptions {
 }
 
 /// The pose error `target - current` as (linear, angular) in the base frame.
-fn pose_error(target: &Isometry3<f64>, current: &Isometry3<f64>) -> SVector<f64, 6> {
-    let dp = target.translation.vector - current.translation.vector;
-    let dr = (target.rotation * current.rotation.inverse()).scaled_axis();
-    SVector::<f64, 6>::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+fn pose_error(target: &Raw, current: &Raw) -> [f64; 6] {
+    let r = rotation_error(&target.r, &current.r);
+    [
+        target.p[0] - current.p[0],
+        target.p[1] - current.p[1],
+        target.p[2] - current.p[2],
+        r[0],
+        r[1],
+        r[2],
+    ]
 }
 
 fn clamp_limits(q: &mut Joints) {
@@ -49,9 +56,25 @@ fn clamp_limits(q: &mut Joints) {
     }
 }
 
+/// `J J^T + d I`.
+fn jjt(j: &Jacobian, d: f64) -> [[f64; 6]; 6] {
+    let mut a = [[0.0; 6]; 6];
+    for r in 0..6 {
+        for c in 0..6 {
+            a[r][c] = (0..DOF).map(|k| j[r][k] * j[c][k]).sum::<f64>();
+        }
+        a[r][r] += d;
+    }
+    a
+}
+
+fn norm3(v: &[f64]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
 /// Solves for joints that put the tool (`O_T_F * f_t_ee`) at `target`, starting from
 /// `seed` and pulled toward `neutral` in the null space. Returns `None` if it does not
-/// converge within the limits.
+/// converge within the limits (or stalls).
 pub fn solve_from(
     target: &Isometry3<f64>,
     f_t_ee: &Isometry3<f64>,
@@ -59,55 +82,62 @@ pub fn solve_from(
     neutral: &Joints,
     opts: &IkOptions,
 ) -> Option<Joints> {
+    solve_raw(
+        &Raw::from_iso(target),
+        &Raw::from_iso(f_t_ee),
+        seed,
+        neutral,
+        opts,
+    )
+}
+
+fn solve_raw(
+    target: &Raw,
+    tool: &Raw,
+    seed: &Joints,
+    neutral: &Joints,
+    opts: &IkOptions,
+) -> Option<Joints> {
     let mut q = *seed;
     clamp_limits(&mut q);
     let lambda2 = opts.damping * opts.damping;
-    for _ in 0..opts.max_iters {
-        let (pose, j) = fr3::pose_and_jacobian(&q, f_t_ee);
+    let mut best = f64::INFINITY;
+    let mut best_at = 0;
+    for it in 0..opts.max_iters {
+        let (pose, j) = fr3::pose_and_jacobian(&q, tool);
         let mut e = pose_error(target, &pose);
-        let (ep, er) = (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm());
+        let (ep, er) = (norm3(&e[0..3]), norm3(&e[3..6]));
         if ep < opts.pos_tol && er < opts.rot_tol {
             return Some(q);
         }
+        // Give up when the error has not dropped by 1% in 25 iterations (a limit or a
+        // local minimum holds the arm).
+        let err = ep + 0.1 * er;
+        if err < 0.99 * best {
+            best = err;
+            best_at = it;
+        } else if it - best_at > 25 {
+            return None;
+        }
         // Limit the step so the linearisation stays valid far from the target.
         let scale = (0.05 / ep.max(1e-12)).min(0.3 / er.max(1e-12)).min(1.0);
-        e *= scale;
-        let jt = j.transpose();
-        let jjt: SMatrix<f64, 6, 6> = j * jt;
-        let damped = jjt + SMatrix::<f64, 6, 6>::identity() * lambda2;
-        let chol = damped.cholesky()?;
-        let dq_task = jt * chol.solve(&e);
-        // Null-space projector of the damped pseudo-inverse.
-        let exact = (jjt + SMatrix::<f64, 6, 6>::identity() * 1e-9).cholesky()?;
-        let jpinv = jt * exact.inverse();
-        let n = SMatrix::<f64, DOF, DOF>::identity() - jpinv * j;
-        let bias = SVector::<f64, DOF>::from_fn(|i, _| neutral[i] - q[i]) * opts.null_gain;
-        let dq = dq_task + n * bias;
-        for i in 0..DOF {
-            q[i] += dq[i];
+        e.iter_mut().for_each(|v| *v *= scale);
+        let x = solve_spd6(&jjt(&j, lambda2), &e)?;
+        let mut dq = [0.0; DOF];
+        for (k, d) in dq.iter_mut().enumerate() {
+            *d = (0..6).map(|r| j[r][k] * x[r]).sum();
+        }
+        // Null-space pull: b - J^+ J b, with the (nearly) exact pseudo-inverse.
+        let b: [f64; DOF] = std::array::from_fn(|i| (neutral[i] - q[i]) * opts.null_gain);
+        let jb: [f64; 6] = std::array::from_fn(|r| (0..DOF).map(|k| j[r][k] * b[k]).sum());
+        let z = solve_spd6(&jjt(&j, 1e-9), &jb)?;
+        for k in 0..DOF {
+            let back: f64 = (0..6).map(|r| j[r][k] * z[r]).sum();
+            q[k] += dq[k] + b[k] - back;
         }
         clamp_limits(&mut q);
     }
     None
-}
-
-/// Seeds for a fresh solve: the neutral posture turned toward the target, with the
-/// wrist (joint 7) and the upper arm (joint 3) turned to a few alternatives.
-pub fn seeds(target: &Isometry3<f64>) -> Vec<Joints> {
-    let p = target.translation.vector;
-    let q1 = p.y.atan2(p.x).clamp(Q_MIN[0], Q_MAX[0]);
-    let mut out = Vec::new();
-    for dq7 in [0.0, 1.6, -1.6, 2.4, -2.4] {
-        for dq3 in [0.0, 0.8, -0.8] {
-            let mut q = READY;
-            q[0] = q1;
-            q[2] += dq3;
-            q[6] += dq7;
-            clamp_limits(&mut q);
-            out.push(q);
-        }
-    }
-    out
 }
 
 /// The neutral posture for a target: the ready posture turned toward it.
@@ -118,10 +148,57 @@ pub fn neutral_for(target: &Isometry3<f64>) -> Joints {
     q
 }
 
+fn wrap(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    a - t * ((a + std::f64::consts::PI) / t).floor()
+}
+
+/// Seeds for a fresh solve: the ready posture turned toward the target (and a little to
+/// either side), with the wrist (joint 7) turned so the flange's x-axis matches the
+/// one the target needs, in every way the joint's range allows.
+pub fn seeds(target: &Isometry3<f64>, f_t_ee: &Isometry3<f64>) -> Vec<Joints> {
+    let flange_target = Raw::from_iso(&(target * f_t_ee.inverse()));
+    let xt = [
+        flange_target.r[0][0],
+        flange_target.r[1][0],
+        flange_target.r[2][0],
+    ];
+    let base = neutral_for(target);
+    let mut out = Vec::new();
+    for dq1 in [0.0, 0.4, -0.4] {
+        let mut q = base;
+        q[0] = (q[0] + dq1).clamp(Q_MIN[0], Q_MAX[0]);
+        let f = fr3::frames_raw(&q).1;
+        let xr = [f.r[0][0], f.r[1][0], f.r[2][0]];
+        let zr = [f.r[0][2], f.r[1][2], f.r[2][2]];
+        let cross = [
+            xr[1] * xt[2] - xr[2] * xt[1],
+            xr[2] * xt[0] - xr[0] * xt[2],
+            xr[0] * xt[1] - xr[1] * xt[0],
+        ];
+        let sin: f64 = (0..3).map(|i| cross[i] * zr[i]).sum();
+        let cos: f64 = (0..3).map(|i| xr[i] * xt[i]).sum();
+        let q7 = wrap(q[6] + sin.atan2(cos));
+        for cand in [q7, q7 - std::f64::consts::TAU, q7 + std::f64::consts::TAU] {
+            if (Q_MIN[6]..=Q_MAX[6]).contains(&cand) {
+                let mut s = q;
+                s[6] = cand;
+                out.push(s);
+            }
+        }
+        if !(Q_MIN[6]..=Q_MAX[6]).contains(&q7) {
+            let mut s = q;
+            s[6] = q7.clamp(Q_MIN[6], Q_MAX[6]);
+            out.push(s);
+        }
+    }
+    out
+}
+
 /// Solves from every seed in turn; the first solution within the limits wins.
 pub fn solve(target: &Isometry3<f64>, f_t_ee: &Isometry3<f64>, opts: &IkOptions) -> Option<Joints> {
     let neutral = neutral_for(target);
-    seeds(target)
+    seeds(target, f_t_ee)
         .iter()
         .find_map(|s| solve_from(target, f_t_ee, s, &neutral, opts))
 }
@@ -171,9 +248,9 @@ mod tests {
             let sol = solve(&target, &f, &opts).expect("reachable by construction");
             assert!(fr3::within_limits(&sol));
             let back = fr3::tool_pose(&sol, &f);
-            let e = pose_error(&target, &back);
-            assert!(e.fixed_rows::<3>(0).norm() < 1e-5, "{e}");
-            assert!(e.fixed_rows::<3>(3).norm() < 1e-4, "{e}");
+            let e = pose_error(&Raw::from_iso(&target), &Raw::from_iso(&back));
+            assert!(norm3(&e[0..3]) < 1e-5, "{e:?}");
+            assert!(norm3(&e[3..6]) < 1e-4, "{e:?}");
         }
     }
 

@@ -9,6 +9,7 @@
 pub mod fixture;
 pub mod fr3;
 pub mod ik;
+pub mod raw;
 
 pub use fixture::GougeFixture;
 pub use fr3::{flange_pose, tool_pose, within_limits, Joints, DOF, Q_MAX, Q_MIN, READY};
