@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 pub mod check;
 pub mod cuts;
+pub mod demos;
 pub mod output;
 
 /// carvec: compile hand-written carving programs into robot tool paths shaped by
@@ -36,6 +37,9 @@ pub enum Command {
     /// Print the lowered cuts of a program as a table, or the drawing as JSON.
     /// Example: `carvec cuts rope.carve --json`
     Cuts(cuts::CutsArgs),
+    /// Demonstration sets: `carvec demos synth` generates the synthetic one.
+    /// Example: `carvec demos synth --seed 7 -o demos/`
+    Demos(demos::DemosArgs),
 }
 
 /// Parses the command line, runs it and returns the process exit code.
@@ -44,5 +48,6 @@ pub fn main() -> ExitCode {
     match cli.command {
         Command::Check(args) => check::run(args),
         Command::Cuts(args) => cuts::run(args),
+        Command::Demos(args) => demos::run(args),
     }
 }

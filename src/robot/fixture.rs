@@ -76,8 +76,8 @@ mod tests {
         assert!(z.y > 0.8);
         // The flange axis in tool axes: cos(p) z - sin(p) y.
         let fz = t.rotation.inverse() * Vector3::z();
-        let p = f.pitch;
-        assert!((fz - Vector3::new(0.0, -p.sin(), p.cos())).norm() < 1e-12);
+        let pitch = f.pitch;
+        assert!((fz - Vector3::new(0.0, -pitch.sin(), pitch.cos())).norm() < 1e-12);
         let m = f.f_t_ee_column_major();
         assert_eq!(m[15], 1.0);
         assert!((m[12] - p.x).abs() < 1e-15 && (m[14] - p.z).abs() < 1e-15);

@@ -8,6 +8,9 @@
 //! z-axis of frame `i`, whose origin lies on that axis. The flange frame is frame 7
 //! moved 0.107 m along its z-axis.
 
+// Index loops read like the matrix formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use super::raw::Raw;
 use nalgebra::Isometry3;
 use std::f64::consts::FRAC_PI_2;

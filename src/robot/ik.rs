@@ -3,6 +3,9 @@
 //! that follows a whole trajectory the way the arm would (each pose from the last one,
 //! no jumps), to decide whether a demonstration could have been held by the arm.
 
+// Index loops read like the matrix formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use super::fr3::{self, Jacobian, Joints, DOF, Q_MAX, Q_MIN, READY};
 use super::raw::{rotation_error, solve_spd6, Raw};
 use nalgebra::Isometry3;

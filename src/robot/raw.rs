@@ -4,6 +4,9 @@
 //! in unoptimised test builds; plain arrays keep that fast without changing the build
 //! profile. The public API converts to and from nalgebra types at the edges.
 
+// Index loops read like the matrix formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 /// A 3-vector.

@@ -23,7 +23,7 @@ pub use motion::{LocalPose, Motion};
 pub use noise::SensorNoise;
 pub use path::{CutPath, Family, PathRanges};
 pub use place::{Board, Placement};
-pub use write::{write_set, SynthFormat};
+pub use write::{format_name, metadata, to_demonstration, write_set};
 
 use crate::robot::{GougeFixture, Joints};
 use nalgebra::Isometry3;
@@ -147,9 +147,8 @@ fn validate(cfg: &SynthConfig) -> Result<(), SynthError> {
         return bad("rate", "the recording rate must be between 1 and 1000 Hz");
     }
     let n = cfg.noise;
-    if !(n.position_sd.is_finite() && n.position_sd >= 0.0)
-        || !(n.rotation_sd.is_finite() && n.rotation_sd >= 0.0)
-    {
+    let sane = |sd: f64| sd.is_finite() && sd >= 0.0;
+    if !(sane(n.position_sd) && sane(n.rotation_sd)) {
         return bad(
             "noise",
             "noise standard deviations must be finite and non-negative",

@@ -140,15 +140,22 @@ impl Motion {
         let prm = &self.prm;
         let (xy, tangent) = self.path.at(u * self.path.length());
         let lateral = prm.lateral_wobble * self.wobble(1, u);
+        // The blade points where it goes: the sideways deviation turns the heading too.
+        let du = 1e-4;
+        let slope = prm.lateral_wobble
+            * (self.wobble(1, (u + du).min(1.0)) - self.wobble(1, (u - du).max(0.0)))
+            / ((u + du).min(1.0) - (u - du).max(0.0))
+            / self.path.length();
         let (nx, ny) = (-tangent.sin(), tangent.cos());
-        let depth = prm.depth * self.envelope(u) * (1.0 + 0.1 * self.wobble(3, u));
+        // The depth breathes by up to 5% below its peak `prm.depth`, never beyond it.
+        let depth = prm.depth * self.envelope(u) * (1.0 - 0.025 * (1.0 - self.wobble(3, u)));
         let angle = prm.entry_angle
             + (prm.cut_angle - prm.entry_angle) * ramp(u / prm.ramp_in)
             + (prm.exit_angle - prm.cut_angle) * ramp((u - (1.0 - prm.ramp_out)) / prm.ramp_out)
             + prm.angle_wobble * self.wobble(2, u);
         LocalPose {
             p: [xy[0] + lateral * nx, xy[1] + lateral * ny, -depth],
-            heading: tangent + prm.heading_wobble * self.wobble(0, u),
+            heading: tangent + slope.atan() + prm.heading_wobble * self.wobble(0, u),
             angle,
             roll: prm.roll,
         }

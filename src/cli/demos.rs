@@ -1,0 +1,105 @@
+//! `carvec demos`: tools for demonstration sets. `carvec demos synth` generates the
+//! synthetic set the built-in skill library is learned from
+//! (`docs/skills/synthetic-demonstrations.md`).
+
+use crate::demos::synth::{self, Family, SynthConfig};
+use crate::demos::PoseFormat;
+use clap::{Args, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `carvec demos`.
+#[derive(Debug, Args)]
+pub struct DemosArgs {
+    /// What to do with demonstrations.
+    #[command(subcommand)]
+    pub command: DemosCommand,
+}
+
+/// Subcommands of `carvec demos`.
+#[derive(Debug, Subcommand)]
+pub enum DemosCommand {
+    /// Generate the synthetic demonstration set (the study's four families and counts).
+    Synth(SynthArgs),
+}
+
+/// The CSV layout to write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    /// `time` + the 16 values of `O_T_EE`, column-major (17 columns).
+    Otee,
+    /// `time,x,y,z,qw,qx,qy,qz` (8 columns).
+    Pose,
+}
+
+/// Arguments of `carvec demos synth`.
+#[derive(Debug, Args)]
+#[command(after_help = "Example:\n  carvec demos synth --seed 7 -o stdlib/demos/synthetic")]
+pub struct SynthArgs {
+    /// Seed of every random draw; the same seed always writes the same bytes.
+    #[arg(long)]
+    pub seed: u64,
+    /// Output folder (created if missing): metadata.json and one sub-folder per family.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Recording rate of the written files [Hz], 1 to 1000.
+    #[arg(long, default_value_t = 50.0, value_parser = parse_rate)]
+    pub rate: f64,
+    /// CSV layout.
+    #[arg(long, value_enum, default_value_t = FormatArg::Otee)]
+    pub format: FormatArg,
+}
+
+fn parse_rate(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number of hertz"))?;
+    if v.is_finite() && (1.0..=1000.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!(
+            "rate `{s}` is outside 1 to 1000 Hz (a Franka logs at 1000 Hz)"
+        ))
+    }
+}
+
+/// Runs `carvec demos`.
+pub fn run(args: DemosArgs) -> ExitCode {
+    match args.command {
+        DemosCommand::Synth(a) => run_synth(a),
+    }
+}
+
+fn run_synth(args: SynthArgs) -> ExitCode {
+    let mut cfg = SynthConfig::study(args.seed);
+    cfg.rate = args.rate;
+    let format = match args.format {
+        FormatArg::Otee => PoseFormat::Matrix16,
+        FormatArg::Pose => PoseFormat::PositionQuaternion,
+    };
+    let set = match synth::generate(&cfg) {
+        Ok(set) => set,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    if let Err(e) = synth::write_set(&set, &args.output, format) {
+        eprintln!("error: cannot write to `{}`: {e}", args.output.display());
+        return ExitCode::from(2);
+    }
+    let counts: Vec<String> = Family::ALL
+        .iter()
+        .zip(cfg.counts)
+        .map(|(f, n)| format!("{n} {}", f.name()))
+        .collect();
+    println!(
+        "wrote {} demonstrations ({}) to `{}` at {} Hz, seed {}",
+        set.demos.len(),
+        counts.join(", "),
+        args.output.display(),
+        cfg.rate,
+        cfg.seed
+    );
+    ExitCode::SUCCESS
+}
