@@ -70,10 +70,12 @@ mod tests {
         // The shaft is 60 degrees from the flange axis and runs through the TCP.
         assert!((z.z.acos().to_degrees() - 60.0).abs() < 1e-9);
         assert!((p.normalize() - z).norm() < 1e-12);
-        // x stays in the flange plane (the pitch axis); the shaft leans toward +y.
+        // x stays in the flange plane (the pitch axis); without spin the shaft leans
+        // toward the flange's +y.
         let x = t.rotation * Vector3::x();
         assert!(x.z.abs() < 1e-12);
-        assert!(z.y > 0.8);
+        let unspun = GougeFixture { spin: 0.0, ..f }.f_t_ee();
+        assert!((unspun.rotation * Vector3::z()).y > 0.8);
         // The flange axis in tool axes: cos(p) z - sin(p) y.
         let fz = t.rotation.inverse() * Vector3::z();
         let pitch = f.pitch;

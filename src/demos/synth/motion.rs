@@ -135,17 +135,31 @@ impl Motion {
         (TAU * self.prm.wobble_cycles[k] * u + self.prm.wobble_phase[k]).sin() * self.envelope(u)
     }
 
+    /// The sideways deviation's amplitude (m), limited so that its own curvature stays
+    /// below 10 1/m (a 100 mm radius): a hand wavers, it does not zigzag.
+    fn lateral_amplitude(&self) -> f64 {
+        let k = TAU * self.prm.wobble_cycles[1] / self.path.length();
+        self.prm.lateral_wobble.min(10.0 / (k * k))
+    }
+
+    /// The sideways deviation (m) at travelled fraction `u`: a slow sine faded in and out
+    /// over the whole cut (`sin^2`), so the path stays smooth where the depth ramps.
+    fn lateral(&self, u: f64) -> f64 {
+        let fade = (std::f64::consts::PI * u).sin().powi(2);
+        self.lateral_amplitude()
+            * fade
+            * (TAU * self.prm.wobble_cycles[1] * u + self.prm.wobble_phase[1]).sin()
+    }
+
     /// The pose on the cut at travelled fraction `u`.
     fn cut_pose(&self, u: f64) -> LocalPose {
         let prm = &self.prm;
         let (xy, tangent) = self.path.at(u * self.path.length());
-        let lateral = prm.lateral_wobble * self.wobble(1, u);
+        let lateral = self.lateral(u);
         // The blade points where it goes: the sideways deviation turns the heading too.
         let du = 1e-4;
-        let slope = prm.lateral_wobble
-            * (self.wobble(1, (u + du).min(1.0)) - self.wobble(1, (u - du).max(0.0)))
-            / ((u + du).min(1.0) - (u - du).max(0.0))
-            / self.path.length();
+        let (u0, u1) = ((u - du).max(0.0), (u + du).min(1.0));
+        let slope = (self.lateral(u1) - self.lateral(u0)) / ((u1 - u0) * self.path.length());
         let (nx, ny) = (-tangent.sin(), tangent.cos());
         // The depth breathes by up to 5% below its peak `prm.depth`, never beyond it.
         let depth = prm.depth * self.envelope(u) * (1.0 - 0.025 * (1.0 - self.wobble(3, u)));
@@ -250,8 +264,11 @@ mod tests {
                 .map(|i| (p.p[i] - last.p[i]).powi(2))
                 .sum::<f64>()
                 .sqrt();
+            // At most 0.1 m/s, and rotations within the FR3's 2.5 rad/s.
             assert!(d < 1e-4, "jump of {d} m at step {k}");
-            assert!((p.angle - last.angle).abs() < 1e-3);
+            assert!((p.angle - last.angle).abs() < 2.5e-3, "step {k}");
+            assert!((p.heading - last.heading).abs() < 2.5e-3, "step {k}");
+            assert!((p.roll - last.roll).abs() < 2.5e-3, "step {k}");
             last = p;
         }
         let a = m.pose_at(0.0);
