@@ -40,7 +40,7 @@ fn setup(m: usize, seed: u64) -> (Trajectory, Gaussian, Observed, Vec<f64>) {
 
 #[test]
 fn batch_equals_recursive() {
-    for (m, seed) in [(1, 1), (7, 2), (25, 3)] {
+    for (m, seed) in [(1, 1), (7, 2), (25, 3), (400, 4)] {
         let (traj, pr, obs, values) = setup(m.max(2), seed);
         let (b, llb) = condition_batch(&traj, &pr, &obs, &values).unwrap();
         let (r, llr) = condition_recursive(&traj, &pr, &obs, &values).unwrap();

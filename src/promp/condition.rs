@@ -264,8 +264,9 @@ pub fn log_likelihood_per_step(
 /// - `K r = Sigma_{:,obs} R^-T Lambda^-T (E g)`: conditioning reuses `E g` and costs one
 ///   `P x q` product.
 ///
-/// The dense gain `K` and `Sigma+` are kept as well (for inspection and uncertainty).
-/// Requires positive observation noise.
+/// `Sigma+ = Sigma - F F^T + cond cond^T` with `F = Sigma_{:,obs} R^-T` is formed once; no
+/// `n x n` matrix is ever built, so the set-up cost grows linearly with `m`. Requires
+/// positive observation noise.
 #[derive(Debug, Clone)]
 pub struct Precomputed {
     k: usize,
@@ -286,8 +287,6 @@ pub struct Precomputed {
     /// Per time step: lower Cholesky factor of the `k x k` diagonal block of `S`
     /// and that block's normalising constant.
     step_chol: Vec<(DMatrix<f64>, f64)>,
-    /// `P x n` gain `K`.
-    gain: DMatrix<f64>,
     prior_mean: DVector<f64>,
     posterior_cov: DMatrix<f64>,
 }
@@ -323,41 +322,12 @@ impl Precomputed {
         let n = m * k;
         let q = k * l;
         let phi = traj.basis.matrix(&obs.phases); // m x L
-                                                  // Dense pieces: H Sigma (n x P) and S (n x n), for K, Sigma+ and the per-step form.
-        let mut h_sigma = DMatrix::zeros(n, traj.weight_len());
-        for (j, &d) in obs.dofs.iter().enumerate() {
-            let rows = &phi * prior.cov.rows(d * l, l); // m x P
-            for t in 0..m {
-                h_sigma.row_mut(t * k + j).copy_from(&rows.row(t));
-            }
-        }
-        let mut s = DMatrix::zeros(n, n);
-        for (j, &d) in obs.dofs.iter().enumerate() {
-            let cols = h_sigma.columns(d * l, l) * phi.transpose(); // n x m
-            for t in 0..m {
-                s.column_mut(t * k + j).copy_from(&cols.column(t));
-            }
-        }
-        for t in 0..m {
-            for (j, v) in obs.noise.iter().enumerate() {
-                s[(t * k + j, t * k + j)] += v;
-            }
-        }
-        let s = (&s + s.transpose()) * 0.5;
-        let mut step_chol = Vec::with_capacity(m);
-        for t in 0..m {
-            let lt = chol_lower(s.view((t * k, t * k), (k, k)).clone_owned())?;
-            let log_det: f64 = lt.diagonal().iter().map(|d| 2.0 * d.ln()).sum();
-            step_chol.push((lt, k as f64 * LN_2PI + log_det));
-        }
-        let chol = s.cholesky().ok_or(ConditionError::NotPositiveDefinite)?;
-        let gain = chol.solve(&h_sigma).transpose();
-        let mut posterior_cov = &prior.cov - &gain * &h_sigma;
-        posterior_cov = (&posterior_cov + posterior_cov.transpose()) * 0.5;
 
-        // Low-rank pieces.
+        // C = Sigma_{obs,obs} = R R^T; M = I + R^T N R = Lambda Lambda^T with
+        // N = blockdiag(Phi^T Phi / noise_j).
         let idx: Vec<usize> = obs.dofs.iter().flat_map(|&d| d * l..(d + 1) * l).collect();
-        let c = prior.cov.select_rows(&idx).select_columns(&idx);
+        let sigma_obs_rows = prior.cov.select_rows(&idx); // q x P
+        let c = sigma_obs_rows.select_columns(&idx);
         let r = chol_lower(c)?;
         let phtph = phi.tr_mul(&phi);
         let mut nmat = DMatrix::zeros(q, q);
@@ -374,18 +344,43 @@ impl Precomputed {
         let e = lam
             .solve_lower_triangular(&r.transpose())
             .ok_or(ConditionError::NotPositiveDefinite)?;
-        // cond^T = Lambda^-1 R^-1 Sigma_{obs,:}
-        let sigma_obs_rows = prior.cov.select_rows(&idx); // q x P
-        let tmp = r
+        // F^T = R^-1 Sigma_{obs,:}; cond^T = Lambda^-1 F^T.
+        let ft = r
             .solve_lower_triangular(&sigma_obs_rows)
             .ok_or(ConditionError::NotPositiveDefinite)?;
-        let cond = lam
-            .solve_lower_triangular(&tmp)
-            .ok_or(ConditionError::NotPositiveDefinite)?
-            .transpose();
+        let cond_t = lam
+            .solve_lower_triangular(&ft)
+            .ok_or(ConditionError::NotPositiveDefinite)?;
+        // Sigma+ = Sigma - Sigma H^T S^-1 H Sigma = Sigma - F F^T + cond cond^T, because
+        // B^T S^-1 B = R^-T (I - M^-1) R^-1.
+        let mut posterior_cov = &prior.cov - ft.tr_mul(&ft) + cond_t.tr_mul(&cond_t);
+        posterior_cov = (&posterior_cov + posterior_cov.transpose()) * 0.5;
+        let cond = cond_t.transpose();
         let log_det_noise: f64 = obs.noise.iter().map(|v| m as f64 * v.ln()).sum();
         let log_det_m: f64 = lam.diagonal().iter().map(|d| 2.0 * d.ln()).sum();
-        let basis_t = obs.noise.iter().map(|v| phi.transpose() / *v).collect();
+        let basis_t: Vec<DMatrix<f64>> = obs.noise.iter().map(|v| phi.transpose() / *v).collect();
+
+        // Per-step blocks S_tt = H_t Sigma H_t^T + Sigma_O (k x k), for the product form.
+        let mut blocks = vec![DMatrix::<f64>::zeros(k, k); m];
+        for (j1, &d1) in obs.dofs.iter().enumerate() {
+            for (j2, &d2) in obs.dofs.iter().enumerate().take(j1 + 1) {
+                let ps = &phi * prior.cov.view((d1 * l, d2 * l), (l, l)); // m x L
+                for (t, b) in blocks.iter_mut().enumerate() {
+                    let v = ps.row(t).dot(&phi.row(t));
+                    b[(j1, j2)] = v;
+                    b[(j2, j1)] = v;
+                }
+            }
+        }
+        let mut step_chol = Vec::with_capacity(m);
+        for mut b in blocks {
+            for (j, v) in obs.noise.iter().enumerate() {
+                b[(j, j)] += v;
+            }
+            let lt = chol_lower(b)?;
+            let log_det: f64 = lt.diagonal().iter().map(|d| 2.0 * d.ln()).sum();
+            step_chol.push((lt, k as f64 * LN_2PI + log_det));
+        }
 
         let mut predicted = DVector::zeros(n);
         for (j, &d) in obs.dofs.iter().enumerate() {
@@ -405,7 +400,6 @@ impl Precomputed {
             cond,
             norm_const: n as f64 * LN_2PI + log_det_noise + log_det_m,
             step_chol,
-            gain,
             prior_mean: prior.mean.clone(),
             posterior_cov,
         })
@@ -426,9 +420,20 @@ impl Precomputed {
         &self.predicted
     }
 
-    /// The dense gain `K = Sigma H^T S^-1` (`P x n`).
-    pub fn gain(&self) -> &DMatrix<f64> {
-        &self.gain
+    /// The dense gain `K = Sigma H^T S^-1` (`P x n`, time-major columns), formed on
+    /// request from the low-rank factors (`K = cond E B^T Sigma_O^-1`); per-cut work never
+    /// needs it.
+    pub fn gain(&self) -> DMatrix<f64> {
+        let (k, m, l) = (self.k, self.m, self.l);
+        let ce = &self.cond * &self.e; // P x q
+        let mut gain = DMatrix::zeros(ce.nrows(), k * m);
+        for j in 0..k {
+            let cols = ce.columns(j * l, l) * &self.basis_t[j]; // P x m
+            for t in 0..m {
+                gain.column_mut(t * k + j).copy_from(&cols.column(t));
+            }
+        }
+        gain
     }
 
     /// The posterior covariance `Sigma+` (the same for any observed values).
