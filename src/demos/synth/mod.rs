@@ -89,6 +89,8 @@ pub struct SynthDemo {
     pub params: CarverParams,
     /// Placements drawn until one was holdable (1 = the first).
     pub attempts: usize,
+    /// How many of those lay on the board but could not be held by the arm.
+    pub unholdable: usize,
     /// Time stamps (s), from 0 at the recording rate.
     pub times: Vec<f64>,
     /// The poses the arm held (`O_T_EE`, base frame, m).
@@ -183,6 +185,7 @@ pub fn generate_one(
     let times: Vec<f64> = (0..n).map(|k| k as f64 / cfg.rate).collect();
     let local: Vec<LocalPose> = times.iter().map(|&t| motion.pose_at(t)).collect();
     let stem = format!("{}_{:03}", family.name(), number);
+    let mut unholdable = 0;
     for attempt in 1..=cfg.max_attempts {
         let placement = Placement::draw(&cfg.board, &mut rng);
         if !placement.on_board(&path, &cfg.board) {
@@ -201,12 +204,14 @@ pub fn generate_one(
                 placement,
                 params,
                 attempts: attempt,
+                unholdable,
                 times,
                 clean,
                 poses,
                 joints,
             });
         }
+        unholdable += 1;
     }
     Err(SynthError::Unreachable {
         stem,

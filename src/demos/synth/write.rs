@@ -40,6 +40,9 @@ pub fn metadata(set: &SynthSet, format: PoseFormat) -> Metadata {
         .collect();
     let total: usize = cfg.counts.iter().sum();
     let attempts: usize = set.demos.iter().map(|d| d.attempts).sum();
+    let unholdable: usize = set.demos.iter().map(|d| d.unholdable).sum();
+    // Degrees rounded to 1e-9 so that 60 reads as 60, not 59.99999999999999.
+    let deg = |r: f64| (r.to_degrees() * 1e9).round() / 1e9;
     let f = cfg.fixture;
     let provenance = json!({
         "source": "synthetic",
@@ -58,13 +61,15 @@ pub fn metadata(set: &SynthSet, format: PoseFormat) -> Metadata {
         "counts_note": "the study lists 25 + 25 + 39 + 35 = 124 demonstrations but states 129; the listed counts are used",
         "robot": "Franka Research 3, modified DH kinematics, conservative joint position limits",
         "fixture": {
-            "pitch_deg": f.pitch.to_degrees(),
+            "pitch_deg": deg(f.pitch),
             "edge_distance_m": f.edge_distance,
-            "spin_deg": f.spin.to_degrees(),
+            "spin_deg": deg(f.spin),
             "F_T_EE": f.f_t_ee_column_major().to_vec(),
         },
         "board": cfg.board,
         "placements_drawn": attempts,
+        "placements_unholdable": unholdable,
+        "placements_note": "placements are drawn uniformly on the board with uniform headings and redrawn when the cut leaves the board or the arm cannot hold every pose",
         "noise": cfg.noise,
         "carver": cfg.model,
         "carver_units": "ranges (low, high) drawn uniformly; lengths mm, angles deg, times s, speeds mm/s, roll_gain deg*mm, fractions of the cut",
