@@ -89,3 +89,14 @@ fn every_source_level_code_has_a_case() {
         "codes without a tests/ui case: {missing:?}"
     );
 }
+
+#[test]
+fn every_code_is_in_the_catalogue() {
+    let doc = std::fs::read_to_string("docs/diagnostics.md").expect("docs/diagnostics.md exists");
+    let missing: Vec<&str> = ALL
+        .iter()
+        .filter(|c| !doc.contains(&format!("### {}:", c.id)))
+        .map(|c| c.id)
+        .collect();
+    assert!(missing.is_empty(), "codes without an entry in docs/diagnostics.md: {missing:?}");
+}
