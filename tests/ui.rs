@@ -98,5 +98,8 @@ fn every_code_is_in_the_catalogue() {
         .filter(|c| !doc.contains(&format!("### {}:", c.id)))
         .map(|c| c.id)
         .collect();
-    assert!(missing.is_empty(), "codes without an entry in docs/diagnostics.md: {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "codes without an entry in docs/diagnostics.md: {missing:?}"
+    );
 }

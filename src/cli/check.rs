@@ -59,8 +59,15 @@ pub fn print_diagnostics(ev: &Evaluated, format: MessageFormat) {
             );
             eprint!("{text}");
         }
-        MessageFormat::Json => print!("{}", json::render_lines(&ev.diagnostics, &ev.sources)),
+        MessageFormat::Json => print_stdout(&json::render_lines(&ev.diagnostics, &ev.sources)),
     }
+}
+
+/// Writes `text` to stdout; a closed pipe (`carvec cuts x | head`) is not an error.
+pub fn print_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|_| out.flush());
 }
 
 /// Runs `carvec check`.

@@ -5,11 +5,12 @@
 //! call chain. `--json` prints the whole drawing (settings and cuts, SI units) with each
 //! cut's observations sampled at equal arc length and its local frame.
 
-use super::check::{load, print_diagnostics, MessageFormat};
+use super::check::{load, print_diagnostics, print_stdout, MessageFormat};
 use crate::drawing::{Cut, Drawing};
-use crate::geom::Curve;
+use crate::geom::{sample, Curve, Observations};
 use crate::span::SourceMap;
 use clap::Args;
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -19,9 +20,14 @@ use std::process::ExitCode;
 pub struct CutsArgs {
     /// The `.carve` program.
     pub file: PathBuf,
-    /// Print the whole drawing as JSON (SI units: metres, radians, m/s) instead of a table.
+    /// Print the whole drawing as JSON (SI units: metres, radians, m/s) instead of a
+    /// table, with each cut's observations and local frame.
     #[arg(long)]
     pub json: bool,
+    /// Arc length (mm) over which the local frame's y-axis is averaged (the skill
+    /// library's `preparation.frame_window_length`).
+    #[arg(long, value_name = "MM", default_value_t = 5.0)]
+    pub frame_window: f64,
 }
 
 /// Runs `carvec cuts`.
@@ -34,16 +40,23 @@ pub fn run(args: CutsArgs) -> ExitCode {
     let Some(drawing) = &ev.drawing else {
         return ExitCode::from(1);
     };
+    if !(args.frame_window.is_finite() && args.frame_window >= 0.0) {
+        eprintln!(
+            "error: `--frame-window` must be a length of 0 mm or more, found {}",
+            args.frame_window
+        );
+        return ExitCode::from(2);
+    }
     if args.json {
-        match drawing_json(drawing) {
-            Ok(text) => println!("{text}"),
+        match drawing_json(drawing, &ev.sources, args.frame_window * 1e-3) {
+            Ok(text) => print_stdout(&format!("{text}\n")),
             Err(e) => {
                 eprintln!("error: {e}");
                 return ExitCode::from(1);
             }
         }
     } else {
-        print!("{}", table(drawing, &ev.sources));
+        print_stdout(&table(drawing, &ev.sources));
     }
     ExitCode::SUCCESS
 }
@@ -166,7 +179,62 @@ fn row(i: usize, c: &Cut, sources: &SourceMap) -> Vec<String> {
     ]
 }
 
-/// The drawing as pretty JSON.
-pub fn drawing_json(d: &Drawing) -> Result<String, String> {
-    serde_json::to_string_pretty(d).map_err(|e| format!("cannot write the drawing as JSON: {e}"))
+/// Where a cut was written, for JSON.
+#[derive(Serialize)]
+struct SourceRef {
+    file: String,
+    line: usize,
+    column: usize,
+}
+
+/// One cut with its observations, for JSON.
+#[derive(Serialize)]
+struct JsonCut<'a> {
+    index: usize,
+    source: SourceRef,
+    curve: &'a Curve,
+    length: f64,
+    overrides: &'a crate::drawing::Overrides,
+    call_chain: Vec<&'a str>,
+    observations: Observations,
+}
+
+/// The whole drawing, for JSON.
+#[derive(Serialize)]
+struct JsonDrawing<'a> {
+    settings: &'a crate::drawing::Settings,
+    frame_window: f64,
+    cuts: Vec<JsonCut<'a>>,
+}
+
+/// The drawing as pretty JSON: settings, and per cut its curve, overrides, source
+/// position, pattern chain, and observations sampled at equal arc length with the local
+/// frame averaged over `window` metres.
+pub fn drawing_json(d: &Drawing, sources: &SourceMap, window: f64) -> Result<String, String> {
+    let mut cuts = Vec::with_capacity(d.cuts.len());
+    for (index, c) in d.cuts.iter().enumerate() {
+        let file = sources.get(c.span.file);
+        let (line, col) = file.line_col(c.span.start as usize);
+        let observations = sample(&c.curve, c.overrides.samples, window)
+            .map_err(|e| format!("cut {index} ({}:{}): {e}", file.name, line + 1))?;
+        cuts.push(JsonCut {
+            index,
+            source: SourceRef {
+                file: file.name.clone(),
+                line: line + 1,
+                column: col + 1,
+            },
+            curve: &c.curve,
+            length: c.curve.length(),
+            overrides: &c.overrides,
+            call_chain: c.call_chain.iter().map(|f| f.pattern.as_str()).collect(),
+            observations,
+        });
+    }
+    let out = JsonDrawing {
+        settings: &d.settings,
+        frame_window: window,
+        cuts,
+    };
+    serde_json::to_string_pretty(&out).map_err(|e| format!("cannot write the drawing as JSON: {e}"))
 }

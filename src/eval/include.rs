@@ -288,7 +288,7 @@ impl Ctx {
                 SourceFile::new(path.node.clone(), None, text)
             }
             Some(p) => match std::fs::read_to_string(&p) {
-                Ok(text) => SourceFile::new(p.display().to_string(), Some(p), text),
+                Ok(text) => SourceFile::new(tidy(&p).display().to_string(), Some(p), text),
                 Err(e) => {
                     let d = Diagnostic::error(
                         codes::UNREADABLE_FILE,
@@ -389,4 +389,21 @@ impl Ctx {
         }
         Ok(())
     }
+}
+
+/// `a/lib/../shared/x.carve` as `a/shared/x.carve`, for file names in messages (the
+/// path itself is kept for reading).
+fn tidy(p: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out: Vec<Component> = Vec::new();
+    for c in p.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir if matches!(out.last(), Some(Component::Normal(_))) => {
+                out.pop();
+            }
+            c => out.push(c),
+        }
+    }
+    out.iter().collect()
 }

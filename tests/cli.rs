@@ -1,0 +1,88 @@
+//! The `check` and `cuts` commands: exit codes, output streams and formats.
+
+use std::process::Command;
+
+fn carvec(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_carvec"))
+        .args(args)
+        .output()
+        .expect("carvec runs");
+    (
+        out.status.code().expect("an exit code"),
+        String::from_utf8(out.stdout).expect("utf-8 stdout"),
+        String::from_utf8(out.stderr).expect("utf-8 stderr"),
+    )
+}
+
+#[test]
+fn check_exit_codes() {
+    let (code, _, err) = carvec(&["check", "examples/rope.carve"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = carvec(&["check", "tests/ui/eval_dimension_mismatch.carve"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("E0204") && !err.contains('\u{1b}'),
+        "no colour off a terminal: {err}"
+    );
+    let (code, _, err) = carvec(&["check", "tests/ui/no_such_file.carve"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot read"), "{err}");
+    let (code, _, _) = carvec(&["check"]);
+    assert_eq!(code, 2, "usage error");
+}
+
+#[test]
+fn check_json_is_one_object_per_line_on_stdout() {
+    let (code, out, _) = carvec(&[
+        "check",
+        "tests/ui/eval_unknown_setting.carve",
+        "--message-format",
+        "json",
+    ]);
+    assert_eq!(code, 1);
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("json"))
+        .collect();
+    assert_eq!(lines.len(), 3);
+    assert_eq!(lines[0]["code"], "E0403");
+    assert_eq!(lines[0]["location"]["line"], 2);
+    assert_eq!(lines[0]["help"], "did you mean `surface_z`?");
+}
+
+#[test]
+fn cuts_table_and_json() {
+    let (code, out, err) = carvec(&["cuts", "examples/rope.carve"]);
+    assert_eq!(code, 0, "{err}");
+    let first = out.lines().next().expect("a header line");
+    for col in [
+        "#",
+        "line",
+        "kind",
+        "start (mm)",
+        "length mm",
+        "sweep deg",
+        "plane mm",
+        "tilt deg",
+        "skill",
+        "samples",
+        "patterns",
+    ] {
+        assert!(first.contains(col), "missing column {col}: {first}");
+    }
+    let (code, out, err) = carvec(&["cuts", "examples/rope.carve", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let cut = &v["cuts"][0];
+    let m = cut["overrides"]["samples"].as_u64().expect("samples") as usize;
+    assert_eq!(
+        cut["observations"]["local"]
+            .as_array()
+            .expect("local")
+            .len(),
+        m
+    );
+    assert!(cut["observations"]["frame"]["y_axis"].is_array());
+    let (code, _, _) = carvec(&["cuts", "tests/ui/eval_bad_step.carve"]);
+    assert_eq!(code, 1);
+}
