@@ -3,9 +3,10 @@
 //! the families, depth, timing, tool frame and noise are what the model says.
 
 use carvec::demos::synth::{self, Family, SynthConfig, SynthSet};
-use carvec::demos::{load_dir, write_csv, LoadOptions, PoseFormat};
+use carvec::demos::{load_dir, write_csv, DemoSet, LoadOptions, PoseFormat};
 use carvec::robot::{self, GougeFixture, IkOptions};
 use nalgebra::{Isometry3, Vector3};
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -16,6 +17,12 @@ const SHIPPED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/stdlib/demos/synthet
 fn study_set() -> &'static SynthSet {
     static SET: OnceLock<SynthSet> = OnceLock::new();
     SET.get_or_init(|| synth::generate(&SynthConfig::study(SHIPPED_SEED)).expect("generates"))
+}
+
+/// The shipped set as read by the demonstration reader (read once for all tests).
+fn shipped_set() -> &'static DemoSet {
+    static SET: OnceLock<DemoSet> = OnceLock::new();
+    SET.get_or_init(|| load_dir(Path::new(SHIPPED), &LoadOptions::default()).expect("loads"))
 }
 
 fn files_under(dir: &Path) -> Vec<PathBuf> {
@@ -56,7 +63,7 @@ fn shipped_set_is_exactly_what_the_generator_writes() {
 
 #[test]
 fn shipped_set_reads_back_with_labels_counts_and_surface() {
-    let set = load_dir(Path::new(SHIPPED), &LoadOptions::default()).expect("loads");
+    let set = shipped_set();
     assert_eq!(set.metadata.surface_z, -0.0182);
     assert_eq!(set.demos.len(), 124);
     for f in Family::ALL {
@@ -82,9 +89,9 @@ fn shipped_set_reads_back_with_labels_counts_and_surface() {
 
 #[test]
 fn every_recorded_pose_is_holdable_within_the_joint_limits() {
-    let set = load_dir(Path::new(SHIPPED), &LoadOptions::default()).expect("loads");
+    let set = shipped_set();
     let f = GougeFixture::default().f_t_ee();
-    for demo in &set.demos {
+    set.demos.par_iter().for_each(|demo| {
         let qs = robot::track(&demo.poses, &f, &IkOptions::default())
             .unwrap_or_else(|i| panic!("{}: pose {i} not holdable", demo.file.display()));
         for (q, target) in qs.iter().zip(&demo.poses) {
@@ -93,7 +100,7 @@ fn every_recorded_pose_is_holdable_within_the_joint_limits() {
             assert!((back.translation.vector - target.translation.vector).norm() < 2e-5);
             assert!(back.rotation.angle_to(&target.rotation) < 2e-4);
         }
-    }
+    });
 }
 
 /// The recorded cutting segment: from the first to the last sample more than 0.5 mm

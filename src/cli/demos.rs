@@ -71,6 +71,13 @@ pub fn run(args: DemosArgs) -> ExitCode {
 }
 
 fn run_synth(args: SynthArgs) -> ExitCode {
+    if args.output.exists() && !args.output.is_dir() {
+        eprintln!(
+            "error: cannot write to `{}`: it is a file, not a folder",
+            args.output.display()
+        );
+        return ExitCode::from(2);
+    }
     let mut cfg = SynthConfig::study(args.seed);
     cfg.rate = args.rate;
     let format = match args.format {

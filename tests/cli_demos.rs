@@ -1,0 +1,79 @@
+//! `carvec demos synth` end to end: it writes the requested layout and rate, and refuses
+//! bad flags with exit code 2 and a message naming the flag.
+
+use std::process::Command;
+
+fn carvec() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_carvec"))
+}
+
+#[test]
+fn writes_the_pose_layout_at_the_requested_rate() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = carvec()
+        .args([
+            "demos", "synth", "--seed", "3", "--rate", "10", "--format", "pose", "-o",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("wrote 124 demonstrations"), "{stdout}");
+    let csv = std::fs::read_to_string(dir.path().join("arc_cw/arc_cw_035.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("time,x,y,z,qw,qx,qy,qz"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.iter().all(|r| r.len() == 8 && r[4] >= 0.0));
+    assert!((rows[1][0] - rows[0][0] - 0.1).abs() < 1e-9);
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("metadata.json")).unwrap())
+            .unwrap();
+    assert_eq!(meta["format"], "pose");
+    assert_eq!(meta["rate_hz"], 10.0);
+    assert_eq!(meta["generator"]["seed"], 3);
+}
+
+#[test]
+fn bad_flags_exit_2_with_a_message() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, needle) in [
+        (
+            vec!["--seed", "1", "--rate", "0"],
+            "rate `0` is outside 1 to 1000 Hz",
+        ),
+        (
+            vec!["--seed", "1", "--rate", "fast"],
+            "`fast` is not a number of hertz",
+        ),
+        (vec!["--seed", "x"], "--seed"),
+        (vec!["--seed", "1", "--format", "xyz"], "--format"),
+    ] {
+        let out = carvec()
+            .args(["demos", "synth"])
+            .args(&args)
+            .arg("-o")
+            .arg(dir.path())
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    // An output path that is a file cannot become a folder.
+    let file = dir.path().join("taken");
+    std::fs::write(&file, "x").unwrap();
+    let out = carvec()
+        .args(["demos", "synth", "--seed", "1", "--rate", "5", "-o"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write to"));
+}
