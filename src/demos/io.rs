@@ -12,8 +12,8 @@
 //! are comments. Every value must be finite, time strictly increasing, rotation matrices
 //! orthonormal with determinant +1 and quaternions of unit norm within
 //! [`ROTATION_TOLERANCE`] (rounding in logged files is far below that; a transposed or
-//! row-major matrix is far above it). Accepted rotations are projected onto the nearest
-//! exact rotation.
+//! row-major matrix is far above it). Accepted rotations are turned into unit
+//! quaternions (Shepperd's method, renormalised), within the deviation of the logged one.
 //!
 //! A folder of demonstrations holds `*.csv` files, unlabelled, and/or sub-folders whose
 //! names are skill labels (`demos/arc_cw/*.csv`), plus `metadata.json` with the wood
@@ -262,10 +262,12 @@ fn pose_from_matrix(v: &[f64], file: &Path, line: usize) -> Result<Isometry3<f64
             (det - 1.0).abs(),
         ));
     }
-    let rot = Rotation3::from_matrix(&r);
+    // Shepperd's method on the (nearly orthonormal) matrix, then renormalised: a rotation
+    // within O(deviation) of the logged one, in constant time per row.
+    let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
     Ok(Isometry3::from_parts(
         Translation3::new(v[12], v[13], v[14]),
-        UnitQuaternion::from_rotation_matrix(&rot),
+        UnitQuaternion::new_normalize(q.into_inner()),
     ))
 }
 
