@@ -87,3 +87,37 @@ fn spans_carry_the_file_id() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn a_line_with_too_many_operators_is_rejected_unparsed() {
+    let long = vec!["1"; 6000].join(" + ");
+    let text = format!("let a = {long}\nfor i in 0..2 {{ let b = {long} }}\nlet c = 1\n");
+    let parsed = parse(FileId(0), &text);
+    let codes: Vec<&str> = parsed.diagnostics.iter().map(|d| d.code.id).collect();
+    assert_eq!(codes, ["E0114", "E0114"]);
+    assert_eq!(parsed.program.items.len(), 3);
+    assert!(matches!(
+        parsed.program.items[2].node,
+        carvec::syntax::ast::StmtKind::Let { .. }
+    ));
+}
+
+#[test]
+fn deep_expressions_become_error_statements() {
+    let text = format!(
+        "let a = {}1\nlet b = {}1\n",
+        "-".repeat(300),
+        "-".repeat(200)
+    );
+    let parsed = parse(FileId(0), &text);
+    assert_eq!(parsed.diagnostics.len(), 1);
+    assert_eq!(parsed.diagnostics[0].code.id, "E0114");
+    assert!(matches!(
+        parsed.program.items[0].node,
+        carvec::syntax::ast::StmtKind::Error
+    ));
+    assert!(matches!(
+        parsed.program.items[1].node,
+        carvec::syntax::ast::StmtKind::Let { .. }
+    ));
+}

@@ -46,6 +46,7 @@ codes! {
     UNKNOWN_STATEMENT = "E0111", "a line that starts with a name but is no pattern call";
     POSITIONAL_AFTER_NAMED = "E0112", "a positional argument after a named one";
     CHAINED_COMPARISON = "E0113", "comparisons chained without `&&` (`a < b < c`)";
+    TOO_COMPLEX = "E0114", "a line or expression too long or too deeply nested to parse safely";
     // -- end of lexing and parsing (syntax) --
 
     // Names, types and units (eval).

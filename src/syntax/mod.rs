@@ -15,6 +15,7 @@ pub mod ast;
 pub mod dump;
 pub mod layout;
 pub mod lexer;
+pub mod limits;
 mod parser;
 
 use crate::diag::Diagnostic;
@@ -31,11 +32,13 @@ pub struct Parse {
 
 /// Lexes and parses `text`, the contents of `file`.
 pub fn parse(file: FileId, text: &str) -> Parse {
-    let tokens = layout::tokenize(file, text);
+    let mut tokens = layout::tokenize(file, text);
+    limits::limit_lines(&mut tokens.tokens, &mut tokens.diagnostics);
     let eof = Span::new(file, text.len()..text.len());
-    let (program, errors) = parser::parse_tokens(&tokens.tokens, eof);
+    let (mut program, errors) = parser::parse_tokens(&tokens.tokens, eof);
     let mut diagnostics = tokens.diagnostics;
-    let parse_diags = parser::to_diagnostics(errors);
+    limits::limit_depth(&mut program, &mut diagnostics);
+    let parse_diags = parser::to_diagnostics(errors, text);
     // A parse error at a synthetic closer or at a span the lexer already reported
     // repeats that report.
     for d in parse_diags {

@@ -12,10 +12,10 @@ use crate::syntax::lexer::{Token, KEYWORDS};
 use chumsky::error::{RichPattern, RichReason};
 
 /// Converts parser errors to diagnostics, in source order, one per location.
-pub(crate) fn to_diagnostics(errors: Vec<Error<'_>>) -> Vec<Diagnostic> {
+pub(crate) fn to_diagnostics(errors: Vec<Error<'_>>, text: &str) -> Vec<Diagnostic> {
     let mut out: Vec<Diagnostic> = Vec::new();
     for err in errors {
-        if let Some(d) = convert(&err) {
+        if let Some(d) = convert(&err, text) {
             if !out.iter().any(|o| o.span.start == d.span.start) {
                 out.push(d);
             }
@@ -25,7 +25,7 @@ pub(crate) fn to_diagnostics(errors: Vec<Error<'_>>) -> Vec<Diagnostic> {
     out
 }
 
-fn convert(err: &Error<'_>) -> Option<Diagnostic> {
+fn convert(err: &Error<'_>, text: &str) -> Option<Diagnostic> {
     let raw: Span = *err.span();
     // Empty spans between tokens can come out reversed; normalise them.
     let span = Span {
@@ -40,7 +40,14 @@ fn convert(err: &Error<'_>) -> Option<Diagnostic> {
             if matches!(found, Some(Token::Error)) {
                 return None;
             }
-            Some(expected_found(err, expected, found, span))
+            // Numbers are shown as written (`1e-3`, not `0.001`).
+            let written = text.get(span.range()).unwrap_or("");
+            let found_text = match found {
+                None => "end of file".to_string(),
+                Some(Token::Number(_)) => format!("number `{written}`"),
+                Some(t) => t.describe(),
+            };
+            Some(expected_found(err, expected, found, &found_text, span))
         }
     }
 }
@@ -91,9 +98,9 @@ fn expected_found(
     err: &Error<'_>,
     expected: &[RichPattern<'_, Token<'_>>],
     found: Option<&Token>,
+    found_text: &str,
     span: Span,
 ) -> Diagnostic {
-    let found_text = found.map_or_else(|| "end of file".to_string(), Token::describe);
     let at_line_end = matches!(found, None | Some(Token::Newline | Token::Semi));
     let mut names: Vec<String> = expected.iter().map(describe_pattern).collect();
     // Operators and "end of line" are always possible after a complete expression;
