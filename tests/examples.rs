@@ -56,8 +56,13 @@ fn render_cut(i: usize, c: &Cut, out: &mut String) {
         mm(o.plane_offset),
         r4(o.tool_tilt.to_degrees()),
         o.samples,
-        o.skill.as_ref().map(|s| format!(" skill {s}")).unwrap_or_default(),
-        o.speed.map(|v| format!(" speed {}", mm(v))).unwrap_or_default(),
+        o.skill
+            .as_ref()
+            .map(|s| format!(" skill {s}"))
+            .unwrap_or_default(),
+        o.speed
+            .map(|v| format!(" speed {}", mm(v)))
+            .unwrap_or_default(),
         if chain.is_empty() {
             String::new()
         } else {
@@ -124,7 +129,12 @@ fn render(d: &Drawing) -> String {
     };
     let mut defaults = String::new();
     render_cut(0, &dft, &mut defaults);
-    let defaults = defaults.split(" | ").nth(1).unwrap_or("").trim().to_string();
+    let defaults = defaults
+        .split(" | ")
+        .nth(1)
+        .unwrap_or("")
+        .trim()
+        .to_string();
     let _ = writeln!(out, "set {defaults}");
     let _ = writeln!(out, "{} cuts", d.cuts.len());
     for (i, c) in d.cuts.iter().enumerate() {
@@ -199,7 +209,10 @@ fn documented_patterns(src: &str) -> Vec<(String, String)> {
 fn number_after(text: &str, word: &str) -> Option<f64> {
     let rest = &text[text.find(word)? + word.len()..];
     let tok = rest.split_whitespace().next()?;
-    tok.trim_end_matches([',', '.']).replace(',', "").parse().ok()
+    tok.trim_end_matches([',', '.'])
+        .replace(',', "")
+        .parse()
+        .ok()
 }
 
 #[test]
@@ -212,15 +225,22 @@ fn standard_patterns_run_their_documented_examples() {
                 .nth(1)
                 .and_then(|r| r.split('`').next())
                 .unwrap_or_else(|| panic!("std/{module} `{name}`: no `Example: ` in its doc"));
-            assert!(call.starts_with(&format!("{name}(")), "{name}: example {call}");
+            assert!(
+                call.starts_with(&format!("{name}(")),
+                "{name}: example {call}"
+            );
             let program = format!("units mm\nuse \"std/{module}\"\n{call}\n");
             let label = format!("std/{module}: {call}");
-            let d = clean(&label, evaluate_source(&format!("{name}.carve"), &program, None));
+            let d = clean(
+                &label,
+                evaluate_source(&format!("{name}.carve"), &program, None),
+            );
             let example = &doc[doc.find("Example: `").unwrap()..];
             if let Some(n) = number_after(example, "carves") {
                 assert_eq!(d.cuts.len() as f64, n, "{label}: the doc says {n} cuts");
             }
-            let over = number_after(example, "over about").or_else(|| number_after(example, "over"));
+            let over =
+                number_after(example, "over about").or_else(|| number_after(example, "over"));
             if let Some(w) = over {
                 let b = bbox(&d);
                 let (bw, bh) = ((b.max[0] - b.min[0]) * 1e3, (b.max[1] - b.min[1]) * 1e3);
