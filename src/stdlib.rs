@@ -14,6 +14,7 @@ pub const MODULES: &[(&str, &str)] = &[
     ("naguri", include_str!("../stdlib/naguri.carve")),
     ("rope", include_str!("../stdlib/rope.carve")),
     ("rosette", include_str!("../stdlib/rosette.carve")),
+    ("shell", include_str!("../stdlib/shell.carve")),
     ("wave", include_str!("../stdlib/wave.carve")),
 ];
 

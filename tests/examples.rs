@@ -248,7 +248,8 @@ fn standard_patterns_run_their_documented_examples() {
                 let h = number_after(example, "×");
                 assert!(
                     near(bw, w) && h.is_none_or(|h| near(bh, h)),
-                    "{label}: the doc says about {w} × {h:?} mm, the cuts span {bw:.1} × {bh:.1} mm"
+                    "{label}: the doc says about {w} × {} mm, the cuts span {bw:.1} × {bh:.1} mm",
+                    h.map(|h| h.to_string()).unwrap_or_else(|| "-".into())
                 );
             }
             insta::assert_snapshot!(format!("std_{module}_{name}"), render(&d));
