@@ -301,6 +301,33 @@ fn timing_speed_and_tool_frame_follow_the_model() {
 }
 
 #[test]
+fn the_arm_could_move_like_this() {
+    // Joint speeds within the FR3's limits, the TCP within its Cartesian ones (1.7 m/s,
+    // 2.5 rad/s), along every demonstration.
+    let set = study_set();
+    let rate = set.config.rate;
+    for d in &set.demos {
+        for w in d.joints.windows(2) {
+            for i in 0..robot::DOF {
+                let v = (w[1][i] - w[0][i]).abs() * rate;
+                assert!(
+                    v <= robot::QD_MAX[i],
+                    "{}: joint {} at {v} rad/s",
+                    d.stem(),
+                    i + 1
+                );
+            }
+        }
+        for w in d.clean.windows(2) {
+            let v = (w[1].translation.vector - w[0].translation.vector).norm() * rate;
+            let r = w[1].rotation.angle_to(&w[0].rotation) * rate;
+            assert!(v < 0.2, "{}: {v} m/s", d.stem());
+            assert!(r < 2.5, "{}: {r} rad/s", d.stem());
+        }
+    }
+}
+
+#[test]
 fn sensor_noise_is_about_a_tenth_of_a_millimetre_and_degree() {
     let set = study_set();
     let (mut sp, mut sr, mut n) = (0.0, 0.0, 0usize);

@@ -80,6 +80,9 @@ pub const Q_MIN: Joints = [-2.3093, -1.5133, -2.4937, -2.7478, -2.4800, 0.8521, 
 /// Conservative upper joint position limits of the FR3 (rad).
 pub const Q_MAX: Joints = [2.3093, 1.5133, 2.4937, -0.4461, 2.4800, 4.2094, 2.6895];
 
+/// Maximum joint velocities of the FR3 (rad/s), Franka's published `q̇_max`.
+pub const QD_MAX: Joints = [2.62, 2.62, 2.62, 2.62, 5.26, 4.18, 5.26];
+
 /// Franka's "ready" posture, used as the neutral posture the IK is biased toward.
 pub const READY: Joints = [
     0.0,

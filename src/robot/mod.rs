@@ -12,5 +12,5 @@ pub mod ik;
 pub mod raw;
 
 pub use fixture::GougeFixture;
-pub use fr3::{flange_pose, tool_pose, within_limits, Joints, DOF, Q_MAX, Q_MIN, READY};
+pub use fr3::{flange_pose, tool_pose, within_limits, Joints, DOF, QD_MAX, Q_MAX, Q_MIN, READY};
 pub use ik::{solve, track, IkOptions};

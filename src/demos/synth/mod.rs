@@ -32,7 +32,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 /// Version of the generator's model; bump it whenever the same seed gives other bytes.
-pub const GENERATOR_VERSION: u32 = 1;
+pub const GENERATOR_VERSION: u32 = 2;
 
 /// Everything that determines a generated set.
 #[derive(Debug, Clone, PartialEq)]
@@ -195,7 +195,7 @@ pub fn generate_one(
             .iter()
             .map(|lp| placement.tool_pose(lp, &cfg.board))
             .collect();
-        if let Some(joints) = place::holdable(&clean, &cfg.fixture, &cfg.board) {
+        if let Some(joints) = place::holdable(&clean, &cfg.fixture, &cfg.board, cfg.rate) {
             let poses = cfg.noise.apply(&clean, &mut stream(cfg.seed, global, 1));
             return Ok(SynthDemo {
                 family,

@@ -54,6 +54,8 @@ pub struct CarverModel {
     pub angle_wobble: Range,
     /// Roll toward the arc centre times the radius (deg * mm): 90 gives 6 deg at 15 mm.
     pub roll_gain: Range,
+    /// Fastest turn of the heading along an arc (deg/s): tight arcs are cut slower.
+    pub max_turn_rate: f64,
     /// Standard deviation of the carver's habitual roll on any cut (deg).
     pub roll_bias_sd: f64,
     /// Duration of the lift-out (s).
@@ -94,6 +96,7 @@ impl Default for CarverModel {
             heading_wobble: (0.0, 1.0),
             angle_wobble: (0.0, 0.5),
             roll_gain: (60.0, 120.0),
+            max_turn_rate: 85.0,
             roll_bias_sd: 0.5,
             lift_time: (0.4, 0.7),
             lift_forward: (3.0, 8.0),
@@ -177,8 +180,9 @@ impl CarverModel {
     /// Draws one demonstration's parameters for a cut.
     ///
     /// The cutting speed is drawn within the part of `cut_speed` that keeps the whole
-    /// demonstration within `total_time`; when no speed can (very long or very short
-    /// cuts), the bound of `cut_speed` nearest to a fitting speed is used.
+    /// demonstration within `total_time` and the heading's turn below `max_turn_rate` at
+    /// the peak speed; when no speed can (very long or very short cuts), the bound
+    /// nearest to a fitting speed is used (never below `cut_speed`'s lower bound).
     pub fn draw<R: Rng>(&self, path: &CutPath, rng: &mut R) -> CarverParams {
         let deg = |r: Range, rng: &mut R| uni(r, rng).to_radians();
         let mm = |r: Range, rng: &mut R| uni(r, rng) * 1e-3;
@@ -188,19 +192,28 @@ impl CarverModel {
         let lift_time = uni(self.lift_time, rng);
         let retract_time = uni(self.retract_time, rng);
         let others = still_start + still_end + approach_time + lift_time + retract_time;
+        let ramp_in = uni(self.ramp_in, rng);
+        let ramp_out = uni(self.ramp_out, rng);
+        let speed_wobble = uni(self.speed_wobble, rng);
         let len_mm = path.length() * 1e3;
+        // Peak over mean speed: the ramps take half their share of the time.
+        let peak = (1.0 + speed_wobble) / (1.0 - 0.5 * (ramp_in + ramp_out));
+        let kappa_mm = path.curvature().abs() * 1e-3;
+        let turn_cap = if kappa_mm > 0.0 {
+            self.max_turn_rate.to_radians() / kappa_mm / peak
+        } else {
+            f64::INFINITY
+        };
+        let v_max = self.cut_speed.1.min(turn_cap).max(self.cut_speed.0);
         let v_lo = self
             .cut_speed
             .0
             .max(len_mm / (self.total_time.1 - others).max(1e-3));
-        let v_hi = self
-            .cut_speed
-            .1
-            .min(len_mm / (self.total_time.0 - others).max(1e-3));
+        let v_hi = v_max.min(len_mm / (self.total_time.0 - others).max(1e-3));
         let speed = if v_lo <= v_hi {
             uni((v_lo, v_hi), rng)
-        } else if v_lo > self.cut_speed.1 {
-            self.cut_speed.1
+        } else if v_lo > v_max {
+            v_max
         } else {
             self.cut_speed.0
         };
@@ -229,9 +242,9 @@ impl CarverModel {
             entry_angle,
             cut_angle,
             exit_angle,
-            ramp_in: uni(self.ramp_in, rng),
-            ramp_out: uni(self.ramp_out, rng),
-            speed_wobble: uni(self.speed_wobble, rng),
+            ramp_in,
+            ramp_out,
+            speed_wobble,
             depth: mm(self.depth, rng),
             lateral_wobble: mm(self.lateral_wobble, rng),
             heading_wobble: deg(self.heading_wobble, rng),

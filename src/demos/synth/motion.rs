@@ -163,9 +163,13 @@ impl Motion {
         let (nx, ny) = (-tangent.sin(), tangent.cos());
         // The depth breathes by up to 5% below its peak `prm.depth`, never beyond it.
         let depth = prm.depth * self.envelope(u) * (1.0 - 0.025 * (1.0 - self.wobble(3, u)));
+        // The handle lowers over the entry ramp, but over at least 10 mm of the cut (or
+        // 45% of a short one): a hand does not flick the gouge.
+        let stretch = |r: f64| r.max((0.010 / self.path.length()).min(0.45));
+        let (a_in, a_out) = (stretch(prm.ramp_in), stretch(prm.ramp_out));
         let angle = prm.entry_angle
-            + (prm.cut_angle - prm.entry_angle) * ramp(u / prm.ramp_in)
-            + (prm.exit_angle - prm.cut_angle) * ramp((u - (1.0 - prm.ramp_out)) / prm.ramp_out)
+            + (prm.cut_angle - prm.entry_angle) * ramp(u / a_in)
+            + (prm.exit_angle - prm.cut_angle) * ramp((u - (1.0 - a_out)) / a_out)
             + prm.angle_wobble * self.wobble(2, u);
         LocalPose {
             p: [xy[0] + lateral * nx, xy[1] + lateral * ny, -depth],

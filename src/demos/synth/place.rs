@@ -3,13 +3,14 @@
 //! A placement is the cut's entry point on the board and its heading. The drawn cut must
 //! lie on the board (0.35 to 0.6 m in front of the robot base, within `y_range` sideways),
 //! and every recorded pose must be one the FR3 holds with the gouge fixture, tracked from
-//! pose to pose without a joint jump and with a margin to the joint limits; otherwise
+//! pose to pose without a joint jump, with a margin to the joint limits and no joint
+//! faster than the arm's velocity limit; otherwise
 //! the placement is drawn again. That is what kinesthetic teaching guarantees for real
 //! recordings: the arm itself held every pose.
 
 use super::motion::LocalPose;
 use super::path::CutPath;
-use crate::robot::{self, GougeFixture, IkOptions, Joints, Q_MAX, Q_MIN};
+use crate::robot::{self, GougeFixture, IkOptions, Joints, QD_MAX, Q_MAX, Q_MIN};
 use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 use rand::Rng;
 use serde::Serialize;
@@ -100,12 +101,14 @@ impl Placement {
     }
 }
 
-/// Whether the arm can hold every pose of a trajectory: tracked by the IK without jumps
-/// and with `board.joint_margin` to every limit. Returns the joints on success.
+/// Whether the arm can hold every pose of a trajectory sampled at `rate` (Hz): tracked
+/// by the IK without jumps, with `board.joint_margin` to every position limit and every
+/// joint slower than the FR3's velocity limit. Returns the joints on success.
 pub fn holdable(
     poses: &[Isometry3<f64>],
     fixture: &GougeFixture,
     board: &Board,
+    rate: f64,
 ) -> Option<Vec<Joints>> {
     let f_t_ee = fixture.f_t_ee();
     let qs = robot::track(poses, &f_t_ee, &IkOptions::default()).ok()?;
@@ -113,7 +116,10 @@ pub fn holdable(
     let inside = qs
         .iter()
         .all(|q| (0..robot::DOF).all(|i| q[i] >= Q_MIN[i] + m && q[i] <= Q_MAX[i] - m));
-    inside.then_some(qs)
+    let slow = qs
+        .windows(2)
+        .all(|w| (0..robot::DOF).all(|i| (w[1][i] - w[0][i]).abs() * rate <= QD_MAX[i]));
+    (inside && slow).then_some(qs)
 }
 
 #[cfg(test)]
