@@ -308,14 +308,9 @@ fn the_arm_could_move_like_this() {
     let rate = set.config.rate;
     for d in &set.demos {
         for w in d.joints.windows(2) {
-            for i in 0..robot::DOF {
+            for (i, max) in robot::QD_MAX.iter().enumerate() {
                 let v = (w[1][i] - w[0][i]).abs() * rate;
-                assert!(
-                    v <= robot::QD_MAX[i],
-                    "{}: joint {} at {v} rad/s",
-                    d.stem(),
-                    i + 1
-                );
+                assert!(v <= *max, "{}: joint {} at {v} rad/s", d.stem(), i + 1);
             }
         }
         for w in d.clean.windows(2) {
