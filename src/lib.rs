@@ -13,6 +13,7 @@
 //! - [`cli`]: the `carvec` command.
 
 pub mod cli;
+pub mod compile;
 pub mod demos;
 pub mod diag;
 pub mod drawing;
@@ -23,6 +24,7 @@ pub mod mixture;
 pub mod motion;
 pub mod promp;
 pub mod robot;
+pub mod skills;
 pub mod span;
 pub mod stdlib;
 pub mod syntax;

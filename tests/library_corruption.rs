@@ -68,6 +68,7 @@ fn valid() -> Value {
             frame_window_length: 0.003,
             steps: 200,
             still_speed: 0.002,
+            observation_samples: 50,
         },
         components: vec![
             component("straight_short", 0.4, n),

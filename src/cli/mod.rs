@@ -10,7 +10,9 @@ use std::process::ExitCode;
 pub mod check;
 pub mod cuts;
 pub mod demos;
+pub mod learn;
 pub mod output;
+pub mod skills;
 
 /// carvec: compile hand-written carving programs into robot tool paths shaped by
 /// learned human carving skill.
@@ -20,7 +22,10 @@ pub mod output;
     carvec check examples/rope.carve                       report errors and warnings\n  \
     carvec check examples/rope.carve --message-format json one JSON diagnostic per line\n  \
     carvec cuts examples/rope.carve                        table of the lowered cuts\n  \
-    carvec cuts examples/rope.carve --json                 the drawing with sampled observations\n\n\
+    carvec cuts examples/rope.carve --json                 the drawing with sampled observations\n  \
+    carvec learn stdlib/demos/synthetic -o oak.json        learn a skill library from demonstrations\n  \
+    carvec skills show default                             the skills of the built-in library\n  \
+    carvec skills plot default -o skills.svg               draw them (mean ± 2σ over phase)\n\n\
     Docs: docs/README.md")]
 pub struct Cli {
     /// What to do.
@@ -40,6 +45,12 @@ pub enum Command {
     /// Demonstration sets: `carvec demos synth` generates the synthetic one.
     /// Example: `carvec demos synth --seed 7 -o demos/`
     Demos(demos::DemosArgs),
+    /// Learn a skill library from a folder of demonstrations.
+    /// Example: `carvec learn demos/ -o oak.json`
+    Learn(learn::LearnArgs),
+    /// Show or plot a skill library.
+    /// Example: `carvec skills plot default -o skills.svg`
+    Skills(skills::SkillsArgs),
 }
 
 /// Parses the command line, runs it and returns the process exit code.
@@ -49,5 +60,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Cuts(args) => cuts::run(args),
         Command::Demos(args) => demos::run(args),
+        Command::Learn(args) => learn::run(&args),
+        Command::Skills(args) => skills::run(&args),
     }
 }

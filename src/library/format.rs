@@ -80,6 +80,9 @@ pub struct Preparation {
     pub steps: usize,
     /// Speed below which the tool counts as still when trimming ends (m/s).
     pub still_speed: f64,
+    /// Number of equally spaced observations a drawn cut is recognised with; the
+    /// training log-likelihoods are computed with the same number, so they compare.
+    pub observation_samples: usize,
 }
 
 /// Summary statistics of a sample of numbers.

@@ -1,9 +1,19 @@
 //! Skill libraries: the versioned file format, validation, learning and the built-in one.
 //!
-//! [`format`] is the serde schema, [`validate`] loads a file and checks every invariant.
+//! [`format`] is the serde schema, [`validate`] loads a file and checks every invariant,
+//! [`learn`] builds a library from demonstrations, [`builtin`] is the embedded default.
 
+pub mod builtin;
 pub mod format;
+pub mod learn;
 pub mod validate;
 
 pub use format::SkillLibrary;
 pub use validate::{load_library, parse_library, LibraryError};
+
+/// The library as written to disk: pretty JSON with a final newline (deterministic).
+pub fn to_json(lib: &SkillLibrary) -> Result<String, serde_json::Error> {
+    let mut s = serde_json::to_string_pretty(lib)?;
+    s.push('\n');
+    Ok(s)
+}

@@ -154,6 +154,12 @@ pub fn validate(lib: &SkillLibrary) -> Result<(), Problem> {
         return Err(at("preparation", "`steps` must be at least 2"));
     }
     non_negative("preparation", "still_speed", lib.preparation.still_speed)?;
+    if lib.preparation.observation_samples < 2 {
+        return Err(at(
+            "preparation",
+            "`observation_samples` must be at least 2",
+        ));
+    }
     if lib.components.is_empty() {
         return Err(at("components", "the library has no skills"));
     }

@@ -1,0 +1,210 @@
+//! Adapting one drawn cut: recognise its skill, condition it on the drawing, time it,
+//! adjust it and place it in the robot base frame.
+//!
+//! 1. Sample the curve into observations at equal arc length in its local frame
+//!    ([`crate::geom::sample`]): the library's `observation_samples` for recognition
+//!    (so the log-likelihood compares with the training range), the cut's `samples` for
+//!    conditioning.
+//! 2. Recognise ([`SkillModel::recognize`]); the cut's `skill` override, if any, picks
+//!    the component instead (the posterior is still reported).
+//! 3. Condition the chosen component on the observations ([`SkillModel::adapt`]).
+//! 4. Time it ([`super::timing::PhaseClock`]) and evaluate the adapted mean over the
+//!    component's whole phase: approach, cut, retract.
+//! 5. Adjust: `plane_offset` moves the path along the surface normal (negative =
+//!    deeper); `tool_tilt` rotates the tool frame about its own x-axis (positive =
+//!    steeper: the tool's x-axis points to the left of the cutting direction, so a
+//!    positive rotation swings the shaft toward the vertical).
+//! 6. Place: the cut's local frame on the workpiece, the workpiece in the robot base
+//!    frame as the program header says.
+
+use super::timing::PhaseClock;
+use crate::drawing::{Cut, Settings};
+use crate::geom::sample::{sample, Observations};
+use crate::motion::{CutPath, Pose};
+use crate::promp::condition::Precomputed;
+use crate::promp::state_to_pose;
+use crate::skills::recognize::{Likelihood, Recognition};
+use crate::skills::SkillModel;
+use nalgebra::{DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use std::sync::Arc;
+
+/// Spacing of the poses handed to motion (s); motion interpolates between them.
+pub const PATH_STEP: f64 = 0.02;
+
+/// One cut after adaptation.
+#[derive(Debug, Clone)]
+pub struct AdaptedCut {
+    /// Index of the cut in the drawing.
+    pub index: usize,
+    /// The posterior over all skills.
+    pub recognition: Recognition,
+    /// The component used.
+    pub component: usize,
+    /// True when the cut's `skill` override chose it.
+    pub forced: bool,
+    /// The observations conditioned on (the cut's `samples`).
+    pub observations: Observations,
+    /// Posterior mean of the weights.
+    pub weights: DVector<f64>,
+    /// Gain, posterior covariance and friends of the conditioning.
+    pub conditioning: Arc<Precomputed>,
+    /// Clock of the cut.
+    pub clock: PhaseClock,
+    /// Drawn length (m).
+    pub length: f64,
+    /// Deepest point of the path below the surface (m, positive = below), after
+    /// `plane_offset`.
+    pub depth: f64,
+    /// Largest distance in the board plane between the adapted cutting segment and the
+    /// drawing (m).
+    pub deviation: f64,
+    /// The timed path in the robot base frame.
+    pub path: CutPath,
+}
+
+/// Why a cut could not be adapted.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AdaptError {
+    /// The `skill` override names no skill of the library.
+    UnknownSkill(String),
+    /// The curve could not be sampled.
+    Sampling(String),
+    /// The math failed (a degenerate library).
+    Numeric(String),
+}
+
+/// The rigid transform from the robot base frame to the workpiece (drawing) frame.
+pub fn workpiece_frame(settings: &Settings) -> Isometry3<f64> {
+    let w = &settings.workpiece;
+    Isometry3::from_parts(
+        Translation3::new(w.origin[0], w.origin[1], w.surface_z),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), w.heading),
+    )
+}
+
+/// The cut's local frame on the workpiece (z up, origin on the surface).
+fn local_frame(obs: &Observations) -> Isometry3<f64> {
+    let f = &obs.frame;
+    let m = Matrix3::new(
+        f.x_axis.x, f.y_axis.x, 0.0, //
+        f.x_axis.y, f.y_axis.y, 0.0, //
+        0.0, 0.0, 1.0,
+    );
+    Isometry3::from_parts(
+        Translation3::new(f.origin.x, f.origin.y, 0.0),
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m)),
+    )
+}
+
+/// Adapts cut `index` of a drawing.
+pub fn adapt_cut(
+    cut: &Cut,
+    index: usize,
+    settings: &Settings,
+    model: &SkillModel,
+) -> Result<AdaptedCut, AdaptError> {
+    let lib = &model.library;
+    let window = lib.preparation.frame_window_length;
+    let m_rec = lib.preparation.observation_samples;
+    let m = cut.overrides.samples;
+    let obs = sample(&cut.curve, m, window).map_err(|e| AdaptError::Sampling(e.to_string()))?;
+    let rec_obs = if m == m_rec {
+        None
+    } else {
+        Some(sample(&cut.curve, m_rec, window).map_err(|e| AdaptError::Sampling(e.to_string()))?)
+    };
+    let recognition = model
+        .recognize(&rec_obs.as_ref().unwrap_or(&obs).local, Likelihood::Exact)
+        .map_err(|e| AdaptError::Numeric(e.to_string()))?;
+    let (component, forced) = match &cut.overrides.skill {
+        Some(name) => (
+            model
+                .find(name)
+                .ok_or_else(|| AdaptError::UnknownSkill(name.clone()))?,
+            true,
+        ),
+        None => (recognition.best, false),
+    };
+    let (weights, conditioning) = model
+        .adapt(component, &obs.local)
+        .map_err(|e| AdaptError::Numeric(e.to_string()))?;
+
+    let c = &lib.components[component];
+    let length = cut.curve.length();
+    let total = c.duration.mean;
+    let cutting = match cut.overrides.speed {
+        Some(v) => length / v,
+        None => (c.cut_end - c.cut_start) * total * length / c.cut_length.mean,
+    };
+    let clock = PhaseClock::new(
+        c.cut_start * total,
+        cutting,
+        (1.0 - c.cut_end) * total,
+        c.cut_start,
+        c.cut_end,
+    );
+    let steps = (clock.duration() / PATH_STEP).ceil().max(2.0) as usize;
+    let times: Vec<f64> = (0..=steps)
+        .map(|i| clock.duration() * i as f64 / steps as f64)
+        .collect();
+    let phases: Vec<f64> = times.iter().map(|&t| clock.phase(t)).collect();
+    let states = model.trajectory.states(&weights, &phases);
+
+    let place = workpiece_frame(settings) * local_frame(&obs);
+    let tilt = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), cut.overrides.tool_tilt);
+    let offset = cut.overrides.plane_offset;
+    let mut depth = f64::NEG_INFINITY;
+    let mut poses = Vec::with_capacity(times.len());
+    let mut last_q: Option<UnitQuaternion<f64>> = None;
+    for t in 0..times.len() {
+        let y: Vec<f64> = (0..6).map(|d| states[(t, d)]).collect();
+        let mut local = state_to_pose(&y);
+        local.translation.z += offset;
+        local.rotation *= tilt;
+        depth = depth.max(-local.translation.z);
+        let world = place * local;
+        let mut q = world.rotation;
+        // Keep consecutive quaternions in one hemisphere (no sign flips in the output).
+        if let Some(prev) = last_q {
+            if prev.coords.dot(&q.coords) < 0.0 {
+                q = UnitQuaternion::new_unchecked(-q.into_inner());
+            }
+        }
+        last_q = Some(q);
+        poses.push(Pose::new(world.translation.vector, q));
+    }
+    let deviation = deviation(model, &weights, c.cut_start, c.cut_end, &obs);
+    Ok(AdaptedCut {
+        index,
+        recognition,
+        component,
+        forced,
+        path: CutPath {
+            index,
+            times,
+            poses,
+            cut_start: clock.cut_start(),
+            cut_end: clock.cut_end(),
+        },
+        observations: obs,
+        weights,
+        conditioning,
+        clock,
+        length,
+        depth,
+        deviation,
+    })
+}
+
+/// Largest distance in the local board plane between the adapted path at the
+/// observation phases and the observed (drawn) points.
+fn deviation(model: &SkillModel, w: &DVector<f64>, z_s: f64, z_e: f64, obs: &Observations) -> f64 {
+    let phases: Vec<f64> = obs.phase.iter().map(|z| z_s + z * (z_e - z_s)).collect();
+    let states = model.trajectory.states(w, &phases);
+    let [dx, dy] = model.observed_dofs;
+    obs.local
+        .iter()
+        .enumerate()
+        .map(|(t, p)| ((states[(t, dx)] - p.x).powi(2) + (states[(t, dy)] - p.y).powi(2)).sqrt())
+        .fold(0.0, f64::max)
+}

@@ -1,0 +1,8 @@
+//! Compile: from a drawing to a robot trajectory.
+//!
+//! [`adapt`] turns each drawn cut into a timed 6-DoF path in the robot base frame using
+//! the skill library; [`crate::motion`] joins the paths with travel moves, samples and
+//! checks them, and writes the output.
+
+pub mod adapt;
+pub mod timing;
