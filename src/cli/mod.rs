@@ -47,7 +47,7 @@ pub enum Command {
     Demos(demos::DemosArgs),
     /// Learn a skill library from a folder of demonstrations.
     /// Example: `carvec learn demos/ -o oak.json`
-    Learn(learn::LearnArgs),
+    Learn(Box<learn::LearnArgs>),
     /// Show or plot a skill library.
     /// Example: `carvec skills plot default -o skills.svg`
     Skills(skills::SkillsArgs),
