@@ -258,3 +258,23 @@ fn standard_patterns_run_their_documented_examples() {
     }
     assert!(count >= 15, "only {count} standard patterns");
 }
+
+#[test]
+fn the_standard_library_page_describes_every_pattern() {
+    let page = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/language/standard-library.md"),
+    )
+    .unwrap();
+    for (module, src) in carvec::stdlib::MODULES {
+        assert!(
+            page.contains(&format!("## std/{module}\n")),
+            "docs/language/standard-library.md has no section for std/{module}"
+        );
+        for (name, _) in documented_patterns(src) {
+            assert!(
+                page.contains(&format!("### {name}\n")) && page.contains(&format!("`{name}(")),
+                "docs/language/standard-library.md does not describe `{name}` of std/{module}"
+            );
+        }
+    }
+}
