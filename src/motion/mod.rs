@@ -16,6 +16,7 @@ pub mod check;
 pub mod format;
 mod interp;
 mod quintic;
+mod sample;
 pub mod travel;
 
 use nalgebra::{UnitQuaternion, Vector3};
@@ -169,6 +170,27 @@ impl CutPath {
         self.times.last().copied().unwrap_or(0.0)
     }
 
+    /// A path sampled evenly in phase: `samples` (at least 2) poses at phases `z = i /
+    /// (samples - 1)`, time `z * duration`; `cut_phases` are the phases where the cutting
+    /// segment begins and ends (the skill component's surface crossings).
+    pub fn from_phase(
+        index: usize,
+        duration: f64,
+        samples: usize,
+        cut_phases: (f64, f64),
+        mut pose_at: impl FnMut(f64) -> Pose,
+    ) -> CutPath {
+        let n = samples.max(2);
+        let phases: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
+        CutPath {
+            index,
+            times: phases.iter().map(|z| z * duration).collect(),
+            poses: phases.iter().map(|&z| pose_at(z)).collect(),
+            cut_start: cut_phases.0 * duration,
+            cut_end: cut_phases.1 * duration,
+        }
+    }
+
     /// The part of the cut's path a time of its own clock falls in.
     pub fn kind_at(&self, t: f64) -> SegmentKind {
         if t < self.cut_start {
@@ -283,4 +305,40 @@ pub fn rotation_vector(q: &UnitQuaternion<f64>) -> Vector3<f64> {
         return v * 2.0;
     }
     v * (2.0 * s.atan2(w) / s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cut_path_from_phase() {
+        let p = CutPath::from_phase(4, 2.0, 5, (0.25, 0.5), |z| {
+            Pose::new(Vector3::new(z, 0.0, 0.0), UnitQuaternion::identity())
+        });
+        assert_eq!(p.times, vec![0.0, 0.5, 1.0, 1.5, 2.0]);
+        assert_eq!(p.poses[2].position.x, 0.5);
+        assert_eq!((p.cut_start, p.cut_end), (0.5, 1.0));
+        assert_eq!(p.validate(), Ok(()));
+        assert_eq!(p.kind_at(0.4), SegmentKind::Approach);
+        assert_eq!(p.kind_at(0.5), SegmentKind::Cut);
+        assert_eq!(p.kind_at(1.0), SegmentKind::Cut);
+        assert_eq!(p.kind_at(1.01), SegmentKind::Retract);
+    }
+
+    #[test]
+    fn rotation_vectors_and_slerp_take_the_short_way() {
+        let a = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.1);
+        let b = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.5);
+        let minus_b = UnitQuaternion::new_unchecked(-b.into_inner());
+        let r = rotation_vector(&(a.inverse() * minus_b));
+        assert!((r - Vector3::new(0.0, 0.0, 0.4)).norm() < 1e-12);
+        let m = slerp(&a, &minus_b, 0.5);
+        assert!(m.angle_to(&UnitQuaternion::from_euler_angles(0.0, 0.0, 0.3)) < 1e-12);
+        // Half a turn: well defined, no panic.
+        let flip = UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::PI);
+        assert!((rotation_vector(&flip).norm() - std::f64::consts::PI).abs() < 1e-12);
+        let _ = slerp(&UnitQuaternion::identity(), &flip, 0.5);
+        assert!(rotation_vector(&UnitQuaternion::identity()).norm() < 1e-15);
+    }
 }

@@ -28,7 +28,8 @@
 
 use super::interp::CutInterp;
 use super::quintic::{fit, is_still, rest_to_rest_duration, Bounds, End, Quintic};
-use super::{slerp, CutPath, MotionError, Pose, Sample, Segment, SegmentKind, Trajectory};
+use super::sample::{sample, Body, Piece, Turn};
+use super::{CutPath, MotionError, Pose, SegmentKind, Trajectory};
 use crate::drawing::Settings;
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -144,30 +145,6 @@ struct State {
     q: UnitQuaternion<f64>,
     /// Body-frame angular velocity (rad/s).
     w: Vector3<f64>,
-}
-
-/// How a move span turns the tool.
-#[derive(Debug, Clone, Copy)]
-enum Turn {
-    /// SLERP from `a` to `b` along the minimum-jerk progress of the span.
-    Slerp(UnitQuaternion<f64>, UnitQuaternion<f64>),
-    /// `base ⊗ exp(r(t))`.
-    Blend(UnitQuaternion<f64>, Quintic),
-}
-
-#[derive(Debug, Clone)]
-enum Body<'a> {
-    Move(Box<(Quintic, Turn)>),
-    Cut(CutInterp<'a>, &'a CutPath),
-}
-
-#[derive(Debug, Clone)]
-struct Piece<'a> {
-    start: f64,
-    duration: f64,
-    kind: SegmentKind,
-    cut: Option<usize>,
-    body: Body<'a>,
 }
 
 /// Builds the whole program: home approach, cuts joined by travel, return home, sampled
@@ -398,103 +375,4 @@ fn safe_quintic(a: &End, b: &End, d: f64, floor: f64) -> Quintic {
 
 fn rotation_angle(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
     super::rotation_vector(&(a.inverse() * b)).norm()
-}
-
-fn min_jerk(x: f64) -> f64 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
-}
-
-impl Piece<'_> {
-    fn end(&self) -> f64 {
-        self.start + self.duration
-    }
-
-    fn eval(&self, t: f64) -> (Pose, SegmentKind) {
-        let local = (t - self.start).clamp(0.0, self.duration);
-        match &self.body {
-            Body::Move(span) => {
-                let (pos, turn) = &**span;
-                let q = match turn {
-                    Turn::Slerp(a, b) => slerp(a, b, min_jerk(local / self.duration)),
-                    Turn::Blend(base, r) => {
-                        base * UnitQuaternion::from_scaled_axis(r.position(local))
-                    }
-                };
-                (Pose::new(pos.position(local), q), self.kind)
-            }
-            Body::Cut(interp, path) => (interp.pose(local), path.kind_at(local)),
-        }
-    }
-}
-
-/// Samples the pieces at `n * period` for `n = 0 ..= round(end / period)`, keeping every
-/// quaternion in the hemisphere of the one before it (the first with `w >= 0`).
-fn sample(pieces: &[Piece], end: f64, period: f64, home: Pose) -> Trajectory {
-    let n = (end / period).round() as usize;
-    let mut samples = Vec::with_capacity(n + 1);
-    let mut k = 0;
-    let mut prev: Option<UnitQuaternion<f64>> = None;
-    for i in 0..=n {
-        let t = i as f64 * period;
-        while k + 1 < pieces.len() && t >= pieces[k].end() {
-            k += 1;
-        }
-        let piece = &pieces[k];
-        let (mut pose, kind) = piece.eval(t);
-        let c = pose.orientation.quaternion().coords;
-        let flip = match prev {
-            Some(p) => p.quaternion().coords.dot(&c) < 0.0,
-            None => c.w < 0.0,
-        };
-        if flip {
-            pose.orientation = UnitQuaternion::new_unchecked(-pose.orientation.into_inner());
-        }
-        prev = Some(pose.orientation);
-        samples.push(Sample {
-            t,
-            pose,
-            kind,
-            cut: piece.cut,
-        });
-    }
-    Trajectory {
-        period,
-        samples,
-        home,
-        segments: segments(pieces),
-    }
-}
-
-fn segments(pieces: &[Piece]) -> Vec<Segment> {
-    let mut out = Vec::new();
-    for p in pieces {
-        match &p.body {
-            Body::Move(..) => out.push(Segment {
-                kind: p.kind,
-                cut: p.cut,
-                start: p.start,
-                end: p.end(),
-            }),
-            Body::Cut(_, path) => {
-                let bounds = [0.0, path.cut_start, path.cut_end, p.duration];
-                let kinds = [
-                    SegmentKind::Approach,
-                    SegmentKind::Cut,
-                    SegmentKind::Retract,
-                ];
-                for (j, kind) in kinds.into_iter().enumerate() {
-                    if bounds[j + 1] > bounds[j] {
-                        out.push(Segment {
-                            kind,
-                            cut: p.cut,
-                            start: p.start + bounds[j],
-                            end: p.start + bounds[j + 1],
-                        });
-                    }
-                }
-            }
-        }
-    }
-    out
 }
