@@ -16,7 +16,7 @@ pub use issue::{Issue, IssueKind, Location};
 
 use super::{rotation_vector, Sample, SegmentKind, Trajectory};
 use crate::drawing::Settings;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 use serde::Serialize;
 
 /// The FR3's published Cartesian angular speed limit (rad/s, libfranka's
@@ -162,11 +162,6 @@ fn finite(s: &Sample) -> bool {
             .all(|v| v.is_finite())
 }
 
-/// World-frame angular velocity from `a` to `b` over `dt` (rad/s).
-fn angular_rate(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, dt: f64) -> Vector3<f64> {
-    rotation_vector(&(b * a.inverse())) / dt
-}
-
 /// Linear velocity, angular velocity and the interval they were taken over.
 type Rates = (Vector3<f64>, Vector3<f64>, f64);
 
@@ -224,7 +219,8 @@ pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
         if step > th.max_step {
             c.add(IssueKind::PositionJump, l, n, t, step, th.max_step);
         }
-        let turn = rotation_vector(&(b.pose.orientation * a.pose.orientation.inverse())).norm();
+        let rotation = rotation_vector(&(b.pose.orientation * a.pose.orientation.inverse()));
+        let turn = rotation.norm();
         if turn > th.max_step_angle {
             c.add(IssueKind::OrientationJump, l, n, t, turn, th.max_step_angle);
         }
@@ -236,7 +232,8 @@ pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
             continue;
         }
         let v = (b.pose.position - a.pose.position) / dt;
-        let w = angular_rate(&a.pose.orientation, &b.pose.orientation, dt);
+        // World-frame angular velocity (rad/s).
+        let w = rotation / dt;
         if v.norm() > th.max_speed {
             c.add(IssueKind::Speed, l, n, t, v.norm(), th.max_speed);
         }

@@ -3,7 +3,7 @@
 //! or the period must travel with the samples. `cut` is empty when a sample has none.
 
 use super::{
-    number, pose_from, push_fixed, xyzw, ParseError, Parsed, Program, TrajectoryFormat,
+    number, pose_from, push_fixed, push_rows, xyzw, ParseError, Parsed, Program, TrajectoryFormat,
     DECIMALS_LINEAR, DECIMALS_QUAT,
 };
 use crate::motion::{Sample, SegmentKind};
@@ -15,6 +15,25 @@ pub const HEADER: &str = "t,x,y,z,qx,qy,qz,qw,kind,cut";
 /// The `.csv` dialect.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Csv;
+
+fn row(out: &mut String, s: &Sample) {
+    push_fixed(out, s.t, DECIMALS_LINEAR);
+    for v in s.pose.position.iter() {
+        out.push(',');
+        push_fixed(out, *v, DECIMALS_LINEAR);
+    }
+    for v in xyzw(&s.pose) {
+        out.push(',');
+        push_fixed(out, v, DECIMALS_QUAT);
+    }
+    out.push(',');
+    out.push_str(s.kind.name());
+    out.push(',');
+    if let Some(c) = s.cut {
+        let _ = write!(out, "{c}");
+    }
+    out.push('\n');
+}
 
 impl TrajectoryFormat for Csv {
     fn name(&self) -> &'static str {
@@ -30,24 +49,7 @@ impl TrajectoryFormat for Csv {
         let mut out = String::with_capacity(110 * samples.len() + 64);
         out.push_str(HEADER);
         out.push('\n');
-        for s in samples {
-            push_fixed(&mut out, s.t, DECIMALS_LINEAR);
-            for v in s.pose.position.iter() {
-                out.push(',');
-                push_fixed(&mut out, *v, DECIMALS_LINEAR);
-            }
-            for v in xyzw(&s.pose) {
-                out.push(',');
-                push_fixed(&mut out, v, DECIMALS_QUAT);
-            }
-            out.push(',');
-            out.push_str(s.kind.name());
-            out.push(',');
-            if let Some(c) = s.cut {
-                let _ = write!(out, "{c}");
-            }
-            out.push('\n');
-        }
+        push_rows(&mut out, samples, row);
         out
     }
 

@@ -2,16 +2,18 @@
 //! them, the adapted distributions (for controllers that evaluate the ProMP online).
 //!
 //! One object; every field on its own line, every sample one compact array
-//! `[t, x, y, z, qx, qy, qz, qw, kind, cut]` on its own line (cut `null` when none), numbers
-//! rounded to the fixed decimals of the other formats. See `docs/formats.md`.
+//! `[t, x, y, z, qx, qy, qz, qw, kind, cut]` on its own line (cut `null` when none), sample
+//! numbers with the fixed decimals of the other formats, header numbers rounded to them.
+//! See `docs/formats.md`.
 
 use super::{
-    pose_from, xyzw, CutMeta, Meta, ParseError, Parsed, Program, ToolInfo, TrajectoryFormat,
+    pose_from, push_fixed, push_rows, xyzw, CutMeta, Meta, ParseError, Parsed, Program, ToolInfo, TrajectoryFormat,
     DECIMALS_LINEAR, DECIMALS_QUAT,
 };
 use crate::motion::{Pose, Sample, SegmentKind};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use std::fmt::Write as _;
 
 /// The `format` field's value.
 pub const FORMAT_NAME: &str = "carvec-trajectory";
@@ -69,22 +71,37 @@ fn field(out: &mut String, name: &str, value: &impl Serialize) {
     ));
 }
 
-fn sample_row(s: &Sample) -> Value {
-    let mut row: Vec<Value> = vec![round(s.t, DECIMALS_LINEAR).into()];
-    row.extend(
-        s.pose
-            .position
-            .iter()
-            .map(|v| Value::from(round(*v, DECIMALS_LINEAR))),
-    );
-    row.extend(
-        xyzw(&s.pose)
-            .iter()
-            .map(|v| Value::from(round(*v, DECIMALS_QUAT))),
-    );
-    row.push(s.kind.name().into());
-    row.push(s.cut.map_or(Value::Null, Value::from));
-    Value::Array(row)
+/// A JSON number with fixed decimals (`null` if not finite, which JSON cannot hold).
+fn push_number(out: &mut String, x: f64, decimals: u32) {
+    if x.is_finite() {
+        push_fixed(out, x, decimals);
+    } else {
+        out.push_str("null");
+    }
+}
+
+/// One sample row, `    [t,x,y,z,qx,qy,qz,qw,"kind",cut],` and a line end.
+fn row(out: &mut String, s: &Sample) {
+    out.push_str("    [");
+    push_number(out, s.t, DECIMALS_LINEAR);
+    for v in s.pose.position.iter() {
+        out.push(',');
+        push_number(out, *v, DECIMALS_LINEAR);
+    }
+    for v in xyzw(&s.pose) {
+        out.push(',');
+        push_number(out, v, DECIMALS_QUAT);
+    }
+    out.push_str(",\"");
+    out.push_str(s.kind.name());
+    out.push_str("\",");
+    match s.cut {
+        Some(c) => {
+            let _ = write!(out, "{c}");
+        }
+        None => out.push_str("null"),
+    }
+    out.push_str("],\n");
 }
 
 impl TrajectoryFormat for Json {
@@ -149,16 +166,14 @@ impl TrajectoryFormat for Json {
         } else {
             "\n  ],\n"
         });
-        out.push_str("  \"samples\": [");
-        for (i, s) in traj.samples.iter().enumerate() {
-            out.push_str(if i == 0 { "\n    " } else { ",\n    " });
-            out.push_str(&sample_row(s).to_string());
-        }
-        out.push_str(if traj.samples.is_empty() {
-            "]\n"
+        if traj.samples.is_empty() {
+            out.push_str("  \"samples\": []\n");
         } else {
-            "\n  ]\n"
-        });
+            out.push_str("  \"samples\": [\n");
+            push_rows(&mut out, &traj.samples, row);
+            out.truncate(out.len() - 2); // the last row's ",\n"
+            out.push_str("\n  ]\n");
+        }
         out.push_str("}\n");
         out
     }

@@ -149,33 +149,96 @@ impl Format {
 /// for non-finite values. Fast path by integer arithmetic (the output of a long program is
 /// millions of numbers).
 pub fn push_fixed(out: &mut String, x: f64, decimals: u32) {
-    let scale = 10f64.powi(decimals as i32);
-    let scaled = (x * scale).round();
+    let d = decimals as usize;
+    if d >= POW10.len() {
+        let _ = write!(out, "{:.*}", d, x);
+        return;
+    }
+    let scaled = (x * POW10[d] as f64).round();
     if !scaled.is_finite() || scaled.abs() >= 9.0e15 {
         if x.is_nan() {
             out.push_str("NaN");
         } else if x.is_infinite() {
             out.push_str(if x > 0.0 { "inf" } else { "-inf" });
         } else {
-            let _ = write!(out, "{:.*}", decimals as usize, x);
+            let _ = write!(out, "{:.*}", d, x);
         }
         return;
     }
     let n = scaled as i64;
-    if n < 0 {
-        out.push('-');
+    // Sign, integer digits, point, `d` fraction digits: at most 1 + 16 + 1 + 15 bytes.
+    let mut buf = [0u8; 40];
+    let mut i = buf.len();
+    let mut m = n.unsigned_abs();
+    for _ in 0..d {
+        i -= 1;
+        buf[i] = b'0' + (m % 10) as u8;
+        m /= 10;
     }
-    let n = n.unsigned_abs();
-    let unit = 10u64.pow(decimals);
-    let _ = write!(out, "{}", n / unit);
-    if decimals > 0 {
-        out.push('.');
-        let frac = n % unit;
-        let digits = frac.to_string();
-        for _ in digits.len()..decimals as usize {
-            out.push('0');
+    if d > 0 {
+        i -= 1;
+        buf[i] = b'.';
+    }
+    loop {
+        i -= 1;
+        buf[i] = b'0' + (m % 10) as u8;
+        m /= 10;
+        if m == 0 {
+            break;
         }
-        out.push_str(&digits);
+    }
+    if n < 0 {
+        i -= 1;
+        buf[i] = b'-';
+    }
+    out.push_str(std::str::from_utf8(&buf[i..]).expect("ascii digits"));
+}
+
+/// Powers of ten that fit the fast path of [`push_fixed`].
+const POW10: [u64; 16] = [
+    1,
+    10,
+    100,
+    1_000,
+    10_000,
+    100_000,
+    1_000_000,
+    10_000_000,
+    100_000_000,
+    1_000_000_000,
+    10_000_000_000,
+    100_000_000_000,
+    1_000_000_000_000,
+    10_000_000_000_000,
+    100_000_000_000_000,
+    1_000_000_000_000_000,
+];
+
+/// Appends one line per sample, `row` writing each (with its line end); chunks of samples
+/// are formatted in parallel and joined in order, so the text is the same as a sequential
+/// write.
+pub(crate) fn push_rows(out: &mut String, samples: &[Sample], row: fn(&mut String, &Sample)) {
+    use rayon::prelude::*;
+    const CHUNK: usize = 16_384;
+    if samples.len() <= CHUNK {
+        for s in samples {
+            row(out, s);
+        }
+        return;
+    }
+    let parts: Vec<String> = samples
+        .par_chunks(CHUNK)
+        .map(|chunk| {
+            let mut part = String::with_capacity(128 * chunk.len());
+            for s in chunk {
+                row(&mut part, s);
+            }
+            part
+        })
+        .collect();
+    out.reserve(parts.iter().map(String::len).sum());
+    for p in &parts {
+        out.push_str(p);
     }
 }
 
@@ -227,6 +290,10 @@ mod tests {
         assert_eq!(fixed(f64::NAN, 6), "NaN");
         assert_eq!(fixed(f64::NEG_INFINITY, 6), "-inf");
         assert_eq!(fixed(1e300, 2).len(), 304);
+        assert_eq!(fixed(0.1, 20), format!("{:.20}", 0.1));
+        assert_eq!(fixed(-1234567.0000005, 6), "-1234567.000001");
+        assert_eq!(fixed(0.000000001, 9), "0.000000001");
+        assert_eq!(fixed(-0.999999999, 9), "-0.999999999");
     }
 
     #[test]

@@ -7,7 +7,7 @@
 //! strict ones (evo) read `cut -d' ' -f1-8 file.traj`. See `docs/formats.md`.
 
 use super::{
-    fixed, number, pose_from, push_fixed, xyzw, Meta, ParseError, Parsed, Program, ToolInfo,
+    fixed, number, pose_from, push_fixed, push_rows, xyzw, Meta, ParseError, Parsed, Program, ToolInfo,
     TrajectoryFormat, DECIMALS_LINEAR, DECIMALS_QUAT,
 };
 use crate::motion::{Pose, Sample, SegmentKind};
@@ -128,10 +128,10 @@ impl TrajectoryFormat for Traj {
             out.push_str(&l);
             out.push('\n');
         }
-        for s in &traj.samples {
-            push_sample(&mut out, s);
+        push_rows(&mut out, &traj.samples, |out, s| {
+            push_sample(out, s);
             out.push('\n');
-        }
+        });
         out
     }
 
