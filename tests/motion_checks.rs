@@ -322,3 +322,54 @@ fn every_kind_has_a_name_and_a_lowercase_message() {
     }
     insta::assert_snapshot!(messages.join("\n"));
 }
+
+#[test]
+fn runs_are_merged_across_the_parallel_chunks() {
+    let n = 20_000;
+    let samples: Vec<Sample> = (0..n)
+        .map(|i| {
+            let t = i as f64 * P;
+            let z = if (8000..8500).contains(&i) {
+                SURFACE_Z + 0.002
+            } else {
+                SURFACE_Z + 0.02
+            };
+            Sample {
+                t,
+                pose: Pose::new(
+                    Vector3::new(0.4 + 0.1 * mj(t / 200.0), 0.0, z),
+                    UnitQuaternion::identity(),
+                ),
+                kind: SegmentKind::Travel,
+                cut: Some(1),
+            }
+        })
+        .collect();
+    let t = Trajectory {
+        period: P,
+        samples,
+        home: Pose::new(Vector3::new(0.4, 0.0, 0.0), UnitQuaternion::identity()),
+        segments: Vec::new(),
+    };
+    let i = issues(&t);
+    let board: Vec<&Issue> = i
+        .iter()
+        .filter(|x| x.kind == IssueKind::TravelThroughBoard)
+        .collect();
+    assert_eq!(board.len(), 1, "{i:#?}");
+    assert_eq!((board[0].first_sample, board[0].count), (8000, 500));
+    assert_eq!(
+        board[0].location,
+        Location::Travel {
+            from: None,
+            to: Some(1)
+        }
+    );
+    // The drop in and out is a jump at both ends, and nothing else is wrong.
+    let jumps: Vec<usize> = i
+        .iter()
+        .filter(|x| x.kind == IssueKind::PositionJump)
+        .map(|x| x.first_sample)
+        .collect();
+    assert_eq!(jumps, vec![8000, 8500]);
+}

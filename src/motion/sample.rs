@@ -71,32 +71,39 @@ impl Piece<'_> {
 /// Samples the pieces at `n * period` for `n = 0 ..= round(end / period)`, keeping every
 /// quaternion in the hemisphere of the one before it (the first with `w >= 0`).
 pub(super) fn sample(pieces: &[Piece], end: f64, period: f64, home: Pose) -> Trajectory {
+    use rayon::prelude::*;
     let n = (end / period).round() as usize;
-    let mut samples = Vec::with_capacity(n + 1);
-    let mut k = 0;
+    // Sample `i` belongs to the first piece that ends after `i * period` (the last piece
+    // takes the end): evaluated in parallel, collected in order.
+    let mut samples: Vec<Sample> = (0..n + 1)
+        .into_par_iter()
+        .with_min_len(4096)
+        .map(|i| {
+            let t = i as f64 * period;
+            let k = pieces
+                .partition_point(|p| p.end() <= t)
+                .min(pieces.len() - 1);
+            let piece = &pieces[k];
+            let (pose, kind) = piece.eval(t);
+            Sample {
+                t,
+                pose,
+                kind,
+                cut: piece.cut,
+            }
+        })
+        .collect();
     let mut prev: Option<UnitQuaternion<f64>> = None;
-    for i in 0..=n {
-        let t = i as f64 * period;
-        while k + 1 < pieces.len() && t >= pieces[k].end() {
-            k += 1;
-        }
-        let piece = &pieces[k];
-        let (mut pose, kind) = piece.eval(t);
-        let c = pose.orientation.quaternion().coords;
+    for s in &mut samples {
+        let c = s.pose.orientation.quaternion().coords;
         let flip = match prev {
             Some(p) => p.quaternion().coords.dot(&c) < 0.0,
             None => c.w < 0.0,
         };
         if flip {
-            pose.orientation = UnitQuaternion::new_unchecked(-pose.orientation.into_inner());
+            s.pose.orientation = UnitQuaternion::new_unchecked(-s.pose.orientation.into_inner());
         }
-        prev = Some(pose.orientation);
-        samples.push(Sample {
-            t,
-            pose,
-            kind,
-            cut: piece.cut,
-        });
+        prev = Some(s.pose.orientation);
     }
     // The program starts at home: name home with the first sample's quaternion sign.
     let home = Pose::new(home.position, samples[0].pose.orientation);

@@ -81,51 +81,64 @@ impl Thresholds {
     }
 }
 
-/// Collects issues, merging runs of consecutive samples of one kind and place.
+/// One offending sample (or sample pair), before merging.
+#[derive(Debug, Clone, Copy)]
+struct Finding {
+    kind: IssueKind,
+    sample: usize,
+    t: f64,
+    value: f64,
+    limit: f64,
+}
+
+/// Collects findings into issues, merging runs of consecutive samples of one kind and place.
+#[derive(Default)]
 struct Collector {
     issues: Vec<Issue>,
+    /// The latest issue of each kind and place.
+    last: std::collections::HashMap<(IssueKind, Location), usize>,
 }
 
 impl Collector {
-    fn add(
-        &mut self,
-        kind: IssueKind,
-        location: Location,
-        sample: usize,
-        t: f64,
-        value: f64,
-        limit: f64,
-    ) {
-        if let Some(last) = self
-            .issues
-            .iter_mut()
-            .rev()
-            .find(|i| i.kind == kind && i.location == location)
-        {
-            if last.first_sample + last.count == sample {
+    fn add(&mut self, f: Finding, location: Location) {
+        if let Some(&i) = self.last.get(&(f.kind, location)) {
+            let last = &mut self.issues[i];
+            if last.first_sample + last.count == f.sample {
                 last.count += 1;
-                let worse = if kind.lower_is_worse() {
-                    value < last.value
+                let worse = if f.kind.lower_is_worse() {
+                    f.value < last.value
                 } else {
-                    value > last.value
+                    f.value > last.value
                 };
                 if worse {
-                    last.value = value;
-                    last.t = t;
+                    last.value = f.value;
+                    last.t = f.t;
                 }
                 return;
             }
         }
+        self.last.insert((f.kind, location), self.issues.len());
         self.issues.push(Issue {
-            kind,
+            kind: f.kind,
             location,
-            first_sample: sample,
+            first_sample: f.sample,
             count: 1,
-            t,
-            value,
-            limit,
+            t: f.t,
+            value: f.value,
+            limit: f.limit,
         });
     }
+}
+
+/// Runs `f` over chunks of `0..len` in parallel and concatenates the results in order.
+fn par_ranges<T: Send>(len: usize, f: impl Fn(std::ops::Range<usize>) -> Vec<T> + Sync) -> Vec<T> {
+    use rayon::prelude::*;
+    const CHUNK: usize = 8192;
+    let chunks: Vec<std::ops::Range<usize>> = (0..len.div_ceil(CHUNK))
+        .map(|c| c * CHUNK..((c + 1) * CHUNK).min(len))
+        .collect();
+    let parts: Vec<Vec<T>> = chunks.into_par_iter().map(&f).collect();
+    parts.into_iter().flatten().collect()
 }
 
 /// The location of each sample, tracking the last cut seen for travel and the return.
@@ -153,7 +166,8 @@ fn locations(samples: &[Sample]) -> Vec<Location> {
 }
 
 fn finite(s: &Sample) -> bool {
-    s.pose.position.iter().all(|v| v.is_finite())
+    s.t.is_finite()
+        && s.pose.position.iter().all(|v| v.is_finite())
         && s.pose
             .orientation
             .quaternion()
@@ -162,127 +176,167 @@ fn finite(s: &Sample) -> bool {
             .all(|v| v.is_finite())
 }
 
+fn unit(s: &Sample, th: &Thresholds) -> bool {
+    (s.pose.orientation.quaternion().norm() - 1.0).abs() <= th.unit_tolerance
+}
+
 /// Linear velocity, angular velocity and the interval they were taken over.
 type Rates = (Vector3<f64>, Vector3<f64>, f64);
 
 /// Checks a trajectory and returns its issues, ordered by first sample and kind.
 pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
     let samples = &traj.samples;
+    let len = samples.len();
     let loc = locations(samples);
-    let mut c = Collector { issues: Vec::new() };
     let period_ok = traj.period.is_finite() && traj.period > 0.0;
-    // Per-sample checks, and which samples are sound enough for differences.
-    let mut sound = vec![true; samples.len()];
-    for (n, s) in samples.iter().enumerate() {
-        let (t, l) = (s.t, loc[n]);
-        if period_ok {
-            let due = n as f64 * traj.period;
-            let off = (s.t - due).abs();
-            if off.is_nan() || off > th.time_tolerance {
-                c.add(IssueKind::Timing, l, n, t, s.t, traj.period);
-            }
-        } else if n == 0 {
-            c.add(IssueKind::Timing, l, n, t, traj.period, traj.period);
-        }
-        if !finite(s) || !s.t.is_finite() {
-            c.add(IssueKind::NonFinite, l, n, t, f64::NAN, 0.0);
-            sound[n] = false;
-            continue;
-        }
-        let norm = s.pose.orientation.quaternion().norm();
-        if (norm - 1.0).abs() > th.unit_tolerance {
-            c.add(IssueKind::NonUnitQuaternion, l, n, t, norm, 1.0);
-            sound[n] = false;
-        }
-        let height = s.pose.position.z - th.surface_z;
-        if s.kind.is_cut_path() {
-            if -height > th.max_depth + 1e-9 {
-                c.add(IssueKind::TooDeep, l, n, t, -height, th.max_depth);
-            }
-        } else if height < th.clearance - 1e-9 {
-            c.add(IssueKind::TravelThroughBoard, l, n, t, height, th.clearance);
-        }
-    }
-    // Differences between consecutive samples.
-    let mut vel: Vec<Option<Rates>> = vec![None; samples.len()];
-    for n in 1..samples.len() {
-        let (a, b) = (&samples[n - 1], &samples[n]);
-        if !(sound[n - 1] && sound[n]) {
-            continue;
-        }
-        let (t, l) = (b.t, loc[n]);
-        let dot = a.pose.orientation.coords.dot(&b.pose.orientation.coords);
-        if dot < 0.0 {
-            c.add(IssueKind::QuaternionSignFlip, l, n, t, dot, 0.0);
-        }
-        let step = (b.pose.position - a.pose.position).norm();
-        if step > th.max_step {
-            c.add(IssueKind::PositionJump, l, n, t, step, th.max_step);
-        }
-        let rotation = rotation_vector(&(b.pose.orientation * a.pose.orientation.inverse()));
-        let turn = rotation.norm();
-        if turn > th.max_step_angle {
-            c.add(IssueKind::OrientationJump, l, n, t, turn, th.max_step_angle);
-        }
-        let dt = b.t - a.t;
-        if dt.is_nan() || dt <= 0.0 {
+    let finding = |kind, sample, t, value, limit| Finding {
+        kind,
+        sample,
+        t,
+        value,
+        limit,
+    };
+    // Per-sample checks; a sample is sound when it is finite with a unit quaternion.
+    let sound: Vec<bool> = par_ranges(len, |r| {
+        r.map(|n| finite(&samples[n]) && unit(&samples[n], th))
+            .collect()
+    });
+    let per_sample = par_ranges(len, |r| {
+        let mut out = Vec::new();
+        for n in r {
+            let s = &samples[n];
+            let t = s.t;
             if period_ok {
-                c.add(IssueKind::Timing, l, n, t, b.t, traj.period);
+                let off = (s.t - n as f64 * traj.period).abs();
+                if off.is_nan() || off > th.time_tolerance {
+                    out.push(finding(IssueKind::Timing, n, t, s.t, traj.period));
+                }
+            } else if n == 0 {
+                out.push(finding(IssueKind::Timing, n, t, traj.period, traj.period));
             }
-            continue;
+            if !finite(s) {
+                out.push(finding(IssueKind::NonFinite, n, t, f64::NAN, 0.0));
+                continue;
+            }
+            let norm = s.pose.orientation.quaternion().norm();
+            if !unit(s, th) {
+                out.push(finding(IssueKind::NonUnitQuaternion, n, t, norm, 1.0));
+            }
+            let height = s.pose.position.z - th.surface_z;
+            if s.kind.is_cut_path() {
+                if -height > th.max_depth + 1e-9 {
+                    out.push(finding(IssueKind::TooDeep, n, t, -height, th.max_depth));
+                }
+            } else if height < th.clearance - 1e-9 {
+                out.push(finding(
+                    IssueKind::TravelThroughBoard,
+                    n,
+                    t,
+                    height,
+                    th.clearance,
+                ));
+            }
         }
-        let v = (b.pose.position - a.pose.position) / dt;
-        // World-frame angular velocity (rad/s).
-        let w = rotation / dt;
-        if v.norm() > th.max_speed {
-            c.add(IssueKind::Speed, l, n, t, v.norm(), th.max_speed);
+        out
+    });
+    // Differences between consecutive sound samples: (findings, velocities) per pair.
+    let pairs: Vec<(Option<Rates>, Vec<Finding>)> = par_ranges(len, |r| {
+        r.map(|n| {
+            let mut out = Vec::new();
+            if n == 0 || !(sound[n - 1] && sound[n]) {
+                return (None, out);
+            }
+            let (a, b) = (&samples[n - 1], &samples[n]);
+            let t = b.t;
+            let dot = a.pose.orientation.coords.dot(&b.pose.orientation.coords);
+            if dot < 0.0 {
+                out.push(finding(IssueKind::QuaternionSignFlip, n, t, dot, 0.0));
+            }
+            let step = (b.pose.position - a.pose.position).norm();
+            if step > th.max_step {
+                out.push(finding(IssueKind::PositionJump, n, t, step, th.max_step));
+            }
+            let rotation = rotation_vector(&(b.pose.orientation * a.pose.orientation.inverse()));
+            let turn = rotation.norm();
+            if turn > th.max_step_angle {
+                out.push(finding(
+                    IssueKind::OrientationJump,
+                    n,
+                    t,
+                    turn,
+                    th.max_step_angle,
+                ));
+            }
+            let dt = b.t - a.t;
+            if dt.is_nan() || dt <= 0.0 {
+                if period_ok {
+                    out.push(finding(IssueKind::Timing, n, t, b.t, traj.period));
+                }
+                return (None, out);
+            }
+            let v = (b.pose.position - a.pose.position) / dt;
+            // World-frame angular velocity (rad/s).
+            let w = rotation / dt;
+            if v.norm() > th.max_speed {
+                out.push(finding(IssueKind::Speed, n, t, v.norm(), th.max_speed));
+            }
+            if w.norm() > th.max_angular_speed {
+                out.push(finding(
+                    IssueKind::AngularSpeed,
+                    n,
+                    t,
+                    w.norm(),
+                    th.max_angular_speed,
+                ));
+            }
+            (Some((v, w, dt)), out)
+        })
+        .collect()
+    });
+    let vel: Vec<Option<Rates>> = pairs.iter().map(|p| p.0).collect();
+    let accels = par_ranges(len, |r| {
+        let mut out = Vec::new();
+        for n in r {
+            let (Some((v0, w0, d0)), Some(&Some((v1, w1, d1)))) = (vel[n], vel.get(n + 1)) else {
+                continue;
+            };
+            let h = 0.5 * (d0 + d1);
+            let (acc, alpha) = ((v1 - v0).norm() / h, (w1 - w0).norm() / h);
+            let t = samples[n].t;
+            if acc > th.max_accel {
+                out.push(finding(IssueKind::Acceleration, n, t, acc, th.max_accel));
+            }
+            if alpha > th.max_angular_accel {
+                out.push(finding(
+                    IssueKind::AngularAcceleration,
+                    n,
+                    t,
+                    alpha,
+                    th.max_angular_accel,
+                ));
+            }
         }
-        if w.norm() > th.max_angular_speed {
-            c.add(
-                IssueKind::AngularSpeed,
-                l,
-                n,
-                t,
-                w.norm(),
-                th.max_angular_speed,
-            );
-        }
-        vel[n] = Some((v, w, dt));
-    }
-    for n in 1..samples.len().saturating_sub(1) {
-        let (Some((v0, w0, d0)), Some((v1, w1, d1))) = (vel[n], vel[n + 1]) else {
-            continue;
-        };
-        let h = 0.5 * (d0 + d1);
-        let (acc, alpha) = ((v1 - v0).norm() / h, (w1 - w0).norm() / h);
-        let (t, l) = (samples[n].t, loc[n]);
-        if acc > th.max_accel {
-            c.add(IssueKind::Acceleration, l, n, t, acc, th.max_accel);
-        }
-        if alpha > th.max_angular_accel {
-            c.add(
-                IssueKind::AngularAcceleration,
-                l,
-                n,
-                t,
-                alpha,
-                th.max_angular_accel,
-            );
-        }
+        out
+    });
+    let mut c = Collector::default();
+    let pair_findings = pairs.iter().flat_map(|p| p.1.iter().copied());
+    for f in per_sample.into_iter().chain(pair_findings).chain(accels) {
+        c.add(f, loc[f.sample]);
     }
     // Rest at both ends.
-    let n = samples.len();
-    if n >= 2 {
-        for (i, k) in [(1, 0), (n - 1, n - 1)] {
+    if len >= 2 {
+        for (i, k) in [(1, 0), (len - 1, len - 1)] {
             if let Some((v, _, _)) = vel[i] {
                 if v.norm() > th.rest_speed {
                     c.add(
-                        IssueKind::NotAtRest,
+                        finding(
+                            IssueKind::NotAtRest,
+                            k,
+                            samples[k].t,
+                            v.norm(),
+                            th.rest_speed,
+                        ),
                         loc[k],
-                        k,
-                        samples[k].t,
-                        v.norm(),
-                        th.rest_speed,
                     );
                 }
             }

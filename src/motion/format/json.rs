@@ -7,8 +7,8 @@
 //! See `docs/formats.md`.
 
 use super::{
-    pose_from, push_fixed, push_rows, xyzw, CutMeta, Meta, ParseError, Parsed, Program, ToolInfo, TrajectoryFormat,
-    DECIMALS_LINEAR, DECIMALS_QUAT,
+    pose_from, push_fixed, push_rows, xyzw, CutMeta, Meta, ParseError, Parsed, Program, ToolInfo,
+    TrajectoryFormat, DECIMALS_LINEAR, DECIMALS_QUAT,
 };
 use crate::motion::{Pose, Sample, SegmentKind};
 use serde::{Deserialize, Serialize};

@@ -7,8 +7,8 @@
 //! strict ones (evo) read `cut -d' ' -f1-8 file.traj`. See `docs/formats.md`.
 
 use super::{
-    fixed, number, pose_from, push_fixed, push_rows, xyzw, Meta, ParseError, Parsed, Program, ToolInfo,
-    TrajectoryFormat, DECIMALS_LINEAR, DECIMALS_QUAT,
+    fixed, number, pose_from, push_fixed, push_rows, xyzw, Meta, ParseError, Parsed, Program,
+    ToolInfo, TrajectoryFormat, DECIMALS_LINEAR, DECIMALS_QUAT,
 };
 use crate::motion::{Pose, Sample, SegmentKind};
 use std::collections::BTreeMap;
