@@ -35,9 +35,9 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 /// Default output sample period (s): 100 Hz, a reference the controller interpolates.
 pub const DEFAULT_PERIOD: f64 = 0.01;
-/// Most samples a trajectory may have (about 5.8 days at 100 Hz): a guard against a
+/// Most samples a trajectory may have (about 2.3 days at 100 Hz, 1.8 GB in memory): a guard against a
 /// program or a `--rate` that would exhaust memory.
-pub const MAX_SAMPLES: usize = 50_000_000;
+pub const MAX_SAMPLES: usize = 20_000_000;
 /// Default travel acceleration (m/s²).
 pub const DEFAULT_TRAVEL_ACCEL: f64 = 0.5;
 /// Default angular speed of travel moves (rad/s).
