@@ -247,7 +247,10 @@ fn bad_inputs_are_errors_not_panics() {
     cfg.period = 1e-7;
     let e = build(&three_cuts(), &cfg).unwrap_err();
     assert!(matches!(e, MotionError::TooManySamples { .. }), "{e}");
-    assert!(e.to_string().contains("more than the 20000000 allowed"), "{e}");
+    assert!(
+        e.to_string().contains("more than the 20000000 allowed"),
+        "{e}"
+    );
 }
 
 #[test]
