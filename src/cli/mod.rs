@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 pub mod check;
+pub mod compile;
 pub mod cuts;
 pub mod demos;
 pub mod learn;
@@ -18,7 +19,9 @@ pub mod skills;
 /// learned human carving skill.
 #[derive(Debug, Parser)]
 #[command(name = "carvec", version, about, long_about = None)]
+#[command(args_conflicts_with_subcommands = true)]
 #[command(after_help = "Examples:\n  \
+    carvec examples/rope.carve -o rope.traj                compile with the built-in skills\n  \
     carvec check examples/rope.carve                       report errors and warnings\n  \
     carvec check examples/rope.carve --message-format json one JSON diagnostic per line\n  \
     carvec cuts examples/rope.carve                        table of the lowered cuts\n  \
@@ -28,14 +31,20 @@ pub mod skills;
     carvec skills plot default -o skills.svg               draw them (mean ± 2σ over phase)\n\n\
     Docs: docs/README.md")]
 pub struct Cli {
-    /// What to do.
+    /// What to do; without a command, compile `FILE -o OUT`.
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
+    /// The default command: compile a program.
+    #[command(flatten)]
+    pub compile: compile::CompileArgs,
 }
 
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Compile a program to a robot trajectory (the default command).
+    /// Example: `carvec compile rope.carve -o rope.traj`
+    Compile(compile::CompileArgs),
     /// Parse and evaluate a program and report its diagnostics (exit 1 on errors).
     /// Example: `carvec check rope.carve`
     Check(check::CheckArgs),
@@ -57,10 +66,12 @@ pub enum Command {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Check(args) => check::run(args),
-        Command::Cuts(args) => cuts::run(args),
-        Command::Demos(args) => demos::run(args),
-        Command::Learn(args) => learn::run(&args),
-        Command::Skills(args) => skills::run(&args),
+        None => compile::run(cli.compile),
+        Some(Command::Compile(args)) => compile::run(args),
+        Some(Command::Check(args)) => check::run(args),
+        Some(Command::Cuts(args)) => cuts::run(args),
+        Some(Command::Demos(args)) => demos::run(args),
+        Some(Command::Learn(args)) => learn::run(&args),
+        Some(Command::Skills(args)) => skills::run(&args),
     }
 }

@@ -5,4 +5,5 @@
 //! checks them, and writes the output.
 
 pub mod adapt;
+pub mod program;
 pub mod timing;

@@ -99,14 +99,20 @@ codes! {
     // -- end of limits --
 
     // Skill libraries and demonstrations (library, demos).
+    LIBRARY_INVALID = "E0601", "the program's skill library cannot be loaded";
     // -- end of libraries and demonstrations --
 
     // Compile checks (compile).
+    UNKNOWN_SKILL = "E0701", "a `skill` override that names no skill of the library";
+    CUT_NOT_ADAPTABLE = "E0702", "a cut whose skill cannot be adapted to the drawing";
+    MOTION_FAILED = "E0703", "the travel moves between the cuts cannot be planned";
+    PATH_CHECK = "E0710", "the tool path fails a safety check (speed, depth, jumps, board)";
     // -- end of compile checks --
 
     // Warnings.
     UNUSED_VARIABLE = "W0201", "a `let` variable that is never used";
     UNUSED_PARAMETER = "W0202", "a pattern parameter that its body never uses";
     SHADOWED_PATTERN = "W0203", "a pattern that hides an imported pattern of the same name";
+    OUT_OF_DISTRIBUTION = "W0701", "a cut unlike every demonstration the skills were learned from";
     // -- end of warnings --
 }

@@ -1,0 +1,221 @@
+//! Compiling a whole drawing: adapt every cut, join them, check, and describe.
+//!
+//! Nothing is written here: [`compile`] returns either a checked trajectory or the
+//! diagnostics that stop it, each at the responsible cut's `cut` statement with its
+//! pattern call chain, so that the caller writes the output only when it is sane.
+
+use super::adapt::{adapt_cut, AdaptError, AdaptedCut};
+use crate::diag::{codes, did_you_mean, Diagnostic};
+use crate::drawing::{Cut, Drawing, SkillsChoice};
+use crate::library::builtin::{builtin_model, BUILTIN_NAME};
+use crate::library::load_library;
+use crate::motion::format::{CutMeta, Meta, ToolInfo};
+use crate::motion::{self, MotionConfig, Thresholds, Trajectory};
+use crate::skills::SkillModel;
+use crate::span::Span;
+
+/// Default output sample period (s): 100 Hz. A Franka controller runs at 1 kHz and
+/// interpolates a reference trajectory; 10 ms keeps files small and is far finer than
+/// the path's own curvature (see `docs/formats.md`).
+pub const DEFAULT_PERIOD: f64 = 0.01;
+
+/// Options of a compile.
+#[derive(Debug, Clone)]
+pub struct CompileOptions {
+    /// Output sample period (s).
+    pub period: f64,
+    /// The name of the source, for the output header.
+    pub source: String,
+}
+
+/// A successful compile.
+#[derive(Debug)]
+pub struct Compiled {
+    /// The checked trajectory.
+    pub trajectory: Trajectory,
+    /// Every adapted cut, in program order.
+    pub cuts: Vec<AdaptedCut>,
+    /// Header facts for the output.
+    pub meta: Meta,
+    /// Per-cut metadata for the output.
+    pub cut_meta: Vec<CutMeta>,
+}
+
+/// How far below its skill's training log-likelihoods a cut may score before it is
+/// flagged as out of distribution, in training standard deviations below the minimum.
+pub const OOD_MARGIN_STD: f64 = 3.0;
+
+/// The log-likelihood below which a cut scored by component `k` is out of distribution.
+pub fn ood_threshold(model: &SkillModel, k: usize) -> f64 {
+    let s = &model.library.components[k].training_log_likelihood;
+    s.min - OOD_MARGIN_STD * s.std.max(1.0)
+}
+
+fn chain_notes(d: Diagnostic, cut: &Cut) -> Diagnostic {
+    let mut d = d;
+    for frame in cut.call_chain.iter().rev() {
+        d = d.with_label(
+            frame.span,
+            format!("in a call of pattern `{}`", frame.pattern),
+        );
+    }
+    d
+}
+
+/// Compiles a drawing. Returns the result (if there is no error) and the diagnostics
+/// (warnings, or the errors that stopped the compile).
+pub fn compile(drawing: &Drawing, opts: &CompileOptions) -> (Option<Compiled>, Vec<Diagnostic>) {
+    let mut diags = Vec::new();
+    let owned;
+    let (model, library_name): (&SkillModel, String) = match &drawing.settings.skills {
+        SkillsChoice::Default => (builtin_model(), BUILTIN_NAME.to_string()),
+        SkillsChoice::File { path, span } => match load_library(path) {
+            Ok(lib) => {
+                owned = SkillModel::new(lib);
+                (&owned, path.display().to_string())
+            }
+            Err(e) => {
+                diags.push(
+                    Diagnostic::error(codes::LIBRARY_INVALID, *span, e.to_string()).with_help(
+                        "relearn the library with `carvec learn`, or use `skills default`",
+                    ),
+                );
+                return (None, diags);
+            }
+        },
+    };
+    let mut cuts = Vec::with_capacity(drawing.cuts.len());
+    for (i, cut) in drawing.cuts.iter().enumerate() {
+        match adapt_cut(cut, i, &drawing.settings, model) {
+            Ok(a) => {
+                let best = a.recognition.best_score().log_likelihood;
+                if best < ood_threshold(model, a.recognition.best) {
+                    let c = &model.library.components[a.recognition.best];
+                    diags.push(chain_notes(
+                        Diagnostic::warning(
+                            codes::OUT_OF_DISTRIBUTION,
+                            cut.span,
+                            "this cut is unlike every demonstration of the skill library",
+                        )
+                        .with_primary_label(format!(
+                            "log-likelihood {best:.1} under `{}`, trained on {:.1} to {:.1}",
+                            c.name, c.training_log_likelihood.min, c.training_log_likelihood.max
+                        ))
+                        .with_note("the adapted path may tilt or wander where the skills know nothing")
+                        .with_help(format!(
+                            "draw cuts like the demonstrations: `{}` cuts are {:.0} ± {:.0} mm long",
+                            c.name,
+                            c.cut_length.mean * 1e3,
+                            c.cut_length.std * 1e3
+                        )),
+                        cut,
+                    ));
+                }
+                cuts.push(a);
+            }
+            Err(AdaptError::UnknownSkill(name)) => {
+                let names: Vec<&str> = model.names().collect();
+                let mut d = Diagnostic::error(
+                    codes::UNKNOWN_SKILL,
+                    cut.span,
+                    format!("unknown skill `{name}`"),
+                )
+                .with_note(format!("the library's skills: {}", names.join(", ")));
+                if let Some(s) = did_you_mean(&name, names.iter().copied()) {
+                    d = d.with_help(format!("did you mean `{s}`?"));
+                }
+                diags.push(chain_notes(d, cut));
+            }
+            Err(AdaptError::Sampling(m) | AdaptError::Numeric(m)) => diags.push(chain_notes(
+                Diagnostic::error(
+                    codes::CUT_NOT_ADAPTABLE,
+                    cut.span,
+                    format!("cannot adapt a skill to this cut: {m}"),
+                ),
+                cut,
+            )),
+        }
+    }
+    if diags.iter().any(Diagnostic::is_error) || drawing.cuts.is_empty() {
+        return (None, diags);
+    }
+    let config = MotionConfig::from_settings(&drawing.settings, opts.period);
+    let paths: Vec<_> = cuts.iter().map(|c| c.path.clone()).collect();
+    let trajectory = match motion::build(&paths, &config) {
+        Ok(t) => t,
+        Err(e) => {
+            let span = drawing.cuts.last().map_or(Span::default(), |c| c.span);
+            diags.push(Diagnostic::error(codes::MOTION_FAILED, span, e.to_string()));
+            return (None, diags);
+        }
+    };
+    // One message per kind of problem and place: the worst run of samples.
+    let mut worst: Vec<motion::Issue> = Vec::new();
+    for issue in motion::check(&trajectory, &Thresholds::from_settings(&drawing.settings)) {
+        match worst
+            .iter_mut()
+            .find(|w| w.kind == issue.kind && w.location == issue.location)
+        {
+            Some(w) => {
+                let count = w.count + issue.count;
+                if (issue.value - issue.limit).abs() > (w.value - w.limit).abs() {
+                    *w = issue;
+                }
+                w.count = count;
+            }
+            None => worst.push(issue),
+        }
+    }
+    for issue in worst {
+        let cut_index = issue
+            .location
+            .responsible_cut()
+            .unwrap_or(drawing.cuts.len() - 1);
+        let cut = &drawing.cuts[cut_index];
+        diags.push(chain_notes(
+            Diagnostic::error(codes::PATH_CHECK, cut.span, issue.message())
+                .with_primary_label(format!("in {}", issue.location.describe()))
+                .with_note(format!("check `{}`", issue.kind.name())),
+            cut,
+        ));
+    }
+    if diags.iter().any(Diagnostic::is_error) {
+        return (None, diags);
+    }
+    let meta = Meta {
+        tool: ToolInfo::from_tool(&drawing.settings.tool),
+        library: library_name,
+        source: opts.source.clone(),
+    };
+    let cut_meta = cuts.iter().map(|c| cut_meta(c, drawing, model)).collect();
+    (
+        Some(Compiled {
+            trajectory,
+            cuts,
+            meta,
+            cut_meta,
+        }),
+        diags,
+    )
+}
+
+fn cut_meta(a: &AdaptedCut, drawing: &Drawing, model: &SkillModel) -> CutMeta {
+    let cut = &drawing.cuts[a.index];
+    let c = &model.library.components[a.component];
+    CutMeta {
+        index: a.index,
+        info: serde_json::json!({
+            "skill": c.name,
+            "forced": a.forced,
+            "posterior": a.recognition.scores[a.component].posterior,
+            "log_likelihood": a.recognition.scores[a.component].log_likelihood,
+            "length_m": a.length,
+            "depth_m": a.depth,
+            "plane_offset_m": cut.overrides.plane_offset,
+            "tool_tilt_rad": cut.overrides.tool_tilt,
+            "duration_s": a.clock.duration(),
+            "patterns": cut.call_chain.iter().map(|f| f.pattern.clone()).collect::<Vec<_>>(),
+        }),
+        distribution: None,
+    }
+}
