@@ -12,10 +12,11 @@
 //! - `///` lines directly before a `pattern` are merged into one doc token; others are
 //!   dropped like ordinary comments.
 
-use super::lexer::{raw_tokens, LexError, Token};
+use super::lexer::{LexError, Token};
 use crate::diag::{codes, Diagnostic};
 use crate::span::{FileId, Span};
 use crate::units::Unit;
+use logos::Logos;
 
 /// Tokens ready for the parser, and the diagnostics found on the way.
 pub struct Tokens<'s> {
@@ -28,8 +29,10 @@ pub struct Tokens<'s> {
 /// Lexes `text` and prepares the stream for the parser.
 pub fn tokenize(file: FileId, text: &str) -> Tokens<'_> {
     let mut diagnostics = Vec::new();
-    let mut raw = Vec::new();
-    for (tok, range) in raw_tokens(text) {
+    // About one token per four bytes in real programs; sizing up front avoids the
+    // repeated reallocation (and page faults) of a growing vector.
+    let mut raw = Vec::with_capacity(text.len() / 4 + 16);
+    for (tok, range) in Token::lexer(text).spanned() {
         let span = Span::new(file, range.clone());
         match tok {
             Ok(Token::BlockComment) => {}
