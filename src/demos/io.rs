@@ -21,6 +21,7 @@
 
 use super::{DemoError, Demonstration, Metadata, PoseFormat};
 use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion};
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// Tolerance on rotation matrices (largest entry of `R^T R - I`, and `|det R - 1|`), on the
@@ -344,10 +345,15 @@ pub fn load_dir(dir: &Path, opts: &LoadOptions) -> Result<DemoSet, DemoError> {
             files.push((entry, None));
         }
     }
+    // Files are independent: read them in parallel, then keep the sorted order.
+    let results: Vec<Result<Demonstration, DemoError>> = files
+        .into_par_iter()
+        .map(|(path, label)| read_csv(&path, label))
+        .collect();
     let mut demos = Vec::new();
     let mut skipped = Vec::new();
-    for (path, label) in files {
-        match read_csv(&path, label) {
+    for result in results {
+        match result {
             Ok(d) => demos.push(d),
             Err(e) if opts.skip_bad => skipped.push(e),
             Err(e) => return Err(e),
