@@ -1,4 +1,4 @@
-//! Front-end speed: lexing and parsing a generated 5,000-line carve program.
+//! Front-end speed: lexing, parsing and evaluating a generated 5,000-line carve program.
 //!
 //! Run with `cargo bench --bench frontend`; the figures go in `docs/performance.md`.
 //! The program mixes every kind of statement a real file has (header, lets,
@@ -37,7 +37,7 @@ pub fn program(lines: usize) -> String {
              \x20 cut polyline [(0, 0), (10, 5),\n\
              \x20   (20, sin(30deg) * 3), (30, -max(1, 2))]\n\
              }}\n\
-             let total{i} = hypot(3mm, 4mm) / 2 + (1, 2).x\n"
+             let total{i} = hypot(3mm, 4mm) / 2 + (1, 2).x * 1mm\n"
         );
         i += 1;
     }
@@ -59,6 +59,13 @@ fn bench(c: &mut Criterion) {
             let p = parse(FileId(0), black_box(&text));
             assert!(p.diagnostics.is_empty());
             p.program.items.len()
+        })
+    });
+    group.bench_function("lex_parse_eval_5000_lines", |b| {
+        b.iter(|| {
+            let ev = carvec::eval::evaluate_source("bench.carve", black_box(&text), None);
+            assert!(!ev.has_errors(), "{:?}", ev.diagnostics.first());
+            ev.drawing.map_or(0, |d| d.cuts.len())
         })
     });
     group.finish();
