@@ -95,6 +95,8 @@ pub struct Ctx {
     pub xf: TransformStack,
     /// Active pattern calls, outermost first.
     pub chain: Vec<CallFrame>,
+    /// Every parsed file, for the checks that read rather than run the program.
+    pub programs: Vec<(FileId, std::rc::Rc<crate::syntax::ast::Program>)>,
     /// Files being loaded, with the `use` that loads each (for cycles and depth).
     pub loading: Vec<(FileId, Option<Span>)>,
 }
@@ -120,6 +122,7 @@ impl Ctx {
             cuts: Vec::new(),
             xf: TransformStack::default(),
             chain: Vec::new(),
+            programs: Vec::new(),
             loading: Vec::new(),
         }
     }

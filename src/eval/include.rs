@@ -70,6 +70,7 @@ impl Ctx {
         }
         self.modules.insert(file, Module::default());
         let program = Rc::new(program);
+        self.programs.push((file, program.clone()));
         self.hoist(file, &program);
         let saved = self.file;
         self.file = file;

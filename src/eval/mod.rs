@@ -17,9 +17,11 @@ mod context;
 mod cut;
 mod expect;
 mod expr;
+mod expr_errors;
 mod header;
 mod include;
 pub mod limits;
+mod lint;
 mod pattern;
 mod scope;
 pub mod settings;
@@ -34,7 +36,6 @@ use crate::diag::{codes, has_errors, Diagnostic, Severity};
 use crate::drawing::Drawing;
 use crate::span::{SourceFile, SourceMap};
 use context::Ctx;
-use scope::BindKind;
 use std::path::{Path, PathBuf};
 
 /// The outcome of evaluating a program.
@@ -136,20 +137,11 @@ pub fn evaluate_file(file: SourceFile, base_dir: PathBuf, limits: EvalLimits) ->
     }
 }
 
+/// Unused variables and parameters of the user's files (not the standard library).
 fn warn_unused(ctx: &mut Ctx) {
-    let unused: Vec<_> = ctx
-        .scopes
-        .unused()
-        .map(|(s, n, k)| (s, n.to_string(), k))
-        .collect();
-    for (span, name, kind) in unused {
-        let (code, what) = match kind {
-            BindKind::Param => (codes::UNUSED_PARAMETER, "parameter"),
-            _ => (codes::UNUSED_VARIABLE, "variable"),
-        };
-        let d = Diagnostic::warning(code, span, format!("unused {what} `{name}`"))
-            .with_primary_label("never used")
-            .with_help(format!("remove it, or name it `_{name}` to keep it"));
-        ctx.diags.push(d);
+    for (file, program) in &ctx.programs {
+        if *file == ctx.main || ctx.sources.get(*file).path.is_some() {
+            ctx.diags.extend(lint::unused_names(program));
+        }
     }
 }

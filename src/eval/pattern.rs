@@ -8,7 +8,6 @@
 //! the parameters before them. Recursion is allowed up to the depth limit.
 
 use super::context::{Ctx, Stop, R};
-use super::scope::BindKind;
 use super::value::Value;
 use crate::diag::{codes, did_you_mean, Diagnostic};
 use crate::drawing::CallFrame;
@@ -268,7 +267,7 @@ impl Ctx {
                 },
                 (None, None) => unreachable!("missing arguments were reported"),
             };
-            self.bind(&p.name, v, BindKind::Param);
+            self.bind(&p.name, v);
         }
         self.exec_stmts(&def.body.stmts)
     }

@@ -7,7 +7,7 @@
 
 use super::context::{Ctx, Stop, R};
 use super::limits::range_count;
-use super::scope::{BindKind, Binding};
+use super::scope::Binding;
 use super::value::{fmt_number, Number, Value};
 use crate::diag::{codes, Diagnostic};
 use crate::geom::{Affine2, P2};
@@ -63,7 +63,7 @@ impl Ctx {
                 if let Err(Stop::Abort) = v {
                     return Err(Stop::Abort);
                 }
-                self.bind(name, v.ok(), BindKind::Let);
+                self.bind(name, v.ok());
                 Ok(())
             }
             StmtKind::For {
@@ -99,7 +99,7 @@ impl Ctx {
                 // bound (poisoned) so that its uses do not report again.
                 if let Some(("let" | "for", name)) = self.error_stmt_head(s.span) {
                     let name = Spanned::new(name, s.span);
-                    self.bind(&name, None, BindKind::Loop);
+                    self.bind(&name, None);
                 }
                 Ok(())
             }
@@ -128,11 +128,10 @@ impl Ctx {
     }
 
     /// Binds `name` in the innermost scope (the file's globals at top level).
-    pub fn bind(&mut self, name: &Spanned<String>, value: Option<Value>, kind: BindKind) {
+    pub fn bind(&mut self, name: &Spanned<String>, value: Option<Value>) {
         let b = Binding {
             name: name.node.clone(),
             value,
-            span: name.span,
         };
         let file = self.file;
         let globals = &mut self
@@ -140,7 +139,7 @@ impl Ctx {
             .get_mut(&file)
             .expect("the running file is loaded")
             .globals;
-        self.scopes.bind(globals, b, kind);
+        self.scopes.bind(globals, b);
     }
 
     fn for_stmt(
@@ -256,7 +255,7 @@ impl Ctx {
         for i in 0..count {
             let v = Number::new(a.value + i as f64 * step_n.value, a.dim);
             self.scopes.push();
-            self.bind(var, Some(Value::Number(v)), BindKind::Loop);
+            self.bind(var, Some(Value::Number(v)));
             let r = self.exec_stmts(&body.stmts);
             self.scopes.pop();
             r?;
