@@ -4,8 +4,10 @@
 The same 124 x 120 data set (tests/fixtures/bgmm/promp_like_n124_d120.json) and the same
 starts as `cargo bench --bench mixture`: from the family labels (one-hot responsibilities,
 as in scripts/bgmm_reference.py) with 4 components, and from sklearn's default k-means
-initialisation with 4 and 10 components. Prints the best of `--repeat` means of `--number`
-fits each (timeit's recommended statistic) in milliseconds.
+initialisation with 4 and 10 components. Prints, per fit, the best of `--repeat` means of
+`--number` fits (timeit's recommended statistic) in milliseconds, in wall time and in process
+CPU time (`time.process_time`, which on a loaded machine measures the work rather than the
+other processes; it counts every BLAS thread, so pin one with OPENBLAS_NUM_THREADS=1).
 
 Usage: python3 scripts/bgmm_timing.py [--number 20] [--repeat 5]
 """
@@ -13,6 +15,7 @@ Usage: python3 scripts/bgmm_timing.py [--number 20] [--repeat 5]
 import argparse
 import json
 import os
+import time
 import timeit
 import warnings
 
@@ -53,8 +56,14 @@ def main():
         ("kmeans_k4", kmeans(4)),
         ("kmeans_k10", kmeans(10)),
     ]:
-        times = timeit.repeat(fn, number=args.number, repeat=args.repeat)
-        print(f"{name}: {min(times) / args.number * 1e3:.2f} ms per fit")
+        wall = timeit.repeat(fn, number=args.number, repeat=args.repeat)
+        cpu = timeit.repeat(
+            fn, number=args.number, repeat=args.repeat, timer=time.process_time
+        )
+        print(
+            f"{name}: {min(wall) / args.number * 1e3:.2f} ms per fit (wall), "
+            f"{min(cpu) / args.number * 1e3:.2f} ms (cpu)"
+        )
 
 
 if __name__ == "__main__":

@@ -74,10 +74,29 @@ pub(crate) fn precision_cholesky(
     Ok(p)
 }
 
-/// The inverse of a lower-triangular matrix with a non-zero diagonal, by column-oriented
-/// forward substitution against the identity that skips the known zeros (a sixth of the
-/// work of a general triangular solve with `d` right-hand sides).
+/// The inverse of a lower-triangular matrix with a non-zero diagonal. Blocked and
+/// recursive, so that most of the work is matrix products:
+/// `[A 0; B C]^-1 = [A^-1 0; -C^-1 B A^-1  C^-1]`; small blocks use forward substitution
+/// against the identity, skipping its known zeros.
 fn lower_triangular_inverse(l: &DMatrix<f64>) -> DMatrix<f64> {
+    const BASE: usize = 32;
+    let d = l.nrows();
+    if d <= BASE {
+        return lower_triangular_inverse_small(l);
+    }
+    let h = d / 2;
+    let a_inv = lower_triangular_inverse(&l.view((0, 0), (h, h)).into_owned());
+    let c_inv = lower_triangular_inverse(&l.view((h, h), (d - h, d - h)).into_owned());
+    let b = l.view((h, 0), (d - h, h));
+    let lower_left = -(&c_inv * (b * &a_inv));
+    let mut inv = DMatrix::<f64>::zeros(d, d);
+    inv.view_mut((0, 0), (h, h)).copy_from(&a_inv);
+    inv.view_mut((h, h), (d - h, d - h)).copy_from(&c_inv);
+    inv.view_mut((h, 0), (d - h, h)).copy_from(&lower_left);
+    inv
+}
+
+fn lower_triangular_inverse_small(l: &DMatrix<f64>) -> DMatrix<f64> {
     let d = l.nrows();
     let mut inv = DMatrix::<f64>::zeros(d, d);
     let ls = l.as_slice();
@@ -119,7 +138,7 @@ pub(crate) fn log_gaussian_prob(
         let p = &precisions_cholesky[j];
         let log_det = log_det_cholesky(p);
         // y = X P - mu^T P, exactly sklearn's order of operations.
-        let xp = x * p;
+        let xp = mul_upper_triangular(x, p);
         let mp = means[j].tr_mul(p);
         for r in 0..n {
             let mut s = 0.0;
@@ -129,6 +148,24 @@ pub(crate) fn log_gaussian_prob(
             }
             out[(r, j)] = -0.5 * (c + s) + log_det;
         }
+    }
+    out
+}
+
+/// `x * p` for an upper-triangular `p`, in column blocks that skip the zero rows of `p`:
+/// about half the work of a full product, and the same numbers (the skipped terms are
+/// exact zeros at the end of each dot product).
+fn mul_upper_triangular(x: &DMatrix<f64>, p: &DMatrix<f64>) -> DMatrix<f64> {
+    const BLOCK: usize = 32;
+    let (n, d) = x.shape();
+    let mut out = DMatrix::<f64>::zeros(n, d);
+    let mut c0 = 0;
+    while c0 < d {
+        let c1 = (c0 + BLOCK).min(d);
+        let xs = x.columns(0, c1);
+        let ps = p.view((0, c0), (c1, c1 - c0));
+        out.columns_mut(c0, c1 - c0).gemm(1.0, &xs, &ps, 0.0);
+        c0 = c1;
     }
     out
 }
@@ -158,4 +195,28 @@ pub(crate) fn logsumexp_rows(a: &DMatrix<f64>) -> DVector<f64> {
             s.ln_1p() + f64::ln(count) + max
         }),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn triangular_inverse_is_an_inverse() {
+        for d in [1, 5, 32, 33, 70, 121] {
+            let l = DMatrix::from_fn(d, d, |r, c| {
+                if r == c {
+                    2.0 + (r % 3) as f64
+                } else if r > c {
+                    ((r * 7 + c * 3) % 11) as f64 / 11.0 - 0.5
+                } else {
+                    0.0
+                }
+            });
+            let inv = lower_triangular_inverse(&l);
+            let err = (&l * &inv - DMatrix::<f64>::identity(d, d)).amax();
+            assert!(err < 1e-12, "d = {d}: {err}");
+            assert!((0..d).all(|c| (0..c).all(|r| inv[(r, c)] == 0.0)));
+        }
+    }
 }
