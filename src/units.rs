@@ -197,3 +197,51 @@ impl fmt::Display for Dim {
         f.write_str(&parts.join("·"))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suffixes_round_trip_and_convert_to_si() {
+        for &(u, s) in Unit::ALL {
+            assert_eq!(Unit::parse(s), Some(u));
+            assert_eq!(u.as_str(), s);
+        }
+        assert_eq!(Unit::Mm.to_si(), 1e-3);
+        assert_eq!(Unit::In.to_si(), 0.0254);
+        assert!((Unit::Deg.to_si() * 180.0 - std::f64::consts::PI).abs() < 1e-15);
+        assert!((Unit::MmPerMin.to_si() * 60.0 - 1e-3).abs() < 1e-18);
+        assert_eq!(Unit::parse("furlong"), None);
+    }
+
+    #[test]
+    fn dimensions_of_units() {
+        assert_eq!(Unit::Cm.dim(), Dim::LENGTH);
+        assert_eq!(Unit::Rad.dim(), Dim::ANGLE);
+        assert_eq!(Unit::Ms.dim(), Dim::TIME);
+        assert_eq!(Unit::InPerS.dim(), Dim::SPEED);
+        assert!(Unit::M.is_length() && !Unit::Deg.is_length());
+    }
+
+    #[test]
+    fn products_quotients_and_roots() {
+        let area = Dim::LENGTH.times(Dim::LENGTH);
+        assert_eq!(area, Dim::new(2, 0, 0));
+        assert_eq!(area.sqrt(), Some(Dim::LENGTH));
+        assert_eq!(Dim::LENGTH.sqrt(), None);
+        assert_eq!(Dim::LENGTH.per(Dim::TIME), Dim::SPEED);
+        assert_eq!(Dim::SPEED.times(Dim::TIME), Dim::LENGTH);
+        assert_eq!(Dim::LENGTH.per(Dim::LENGTH), Dim::NONE);
+        assert!(Dim::ANGLE.per(Dim::ANGLE).is_none());
+    }
+
+    #[test]
+    fn dimensions_have_names_a_maker_reads() {
+        assert_eq!(Dim::NONE.to_string(), "number");
+        assert_eq!(Dim::LENGTH.to_string(), "length");
+        assert_eq!(Dim::SPEED.to_string(), "speed");
+        assert_eq!(Dim::new(2, 0, 0).to_string(), "length^2");
+        assert_eq!(Dim::new(1, 1, 0).to_string(), "length·angle");
+    }
+}
