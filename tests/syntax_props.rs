@@ -36,42 +36,9 @@ fn check(text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-const VOCAB: &[&str] = &[
-    "units",
-    "skills",
-    "workpiece",
-    "travel",
-    "home",
-    "limits",
-    "tool",
-    "set",
-    "use",
-    "let",
-    "for",
-    "in",
-    "if",
-    "else",
-    "pattern",
-    "cut",
-    "with",
-    "translate",
-    "rotate",
-    "mirror",
-    "scale",
-    "true",
-    "false",
-    "line",
-    "arc",
-    "polyline",
-    "from",
-    "to",
-    "center",
-    "radius",
-    "cw",
-    "ccw",
-    "about",
-    "step",
-    "default",
+/// Tokens of the soup besides the lexer's keywords (which `vocab` adds, so the soup
+/// follows the language when a keyword is added).
+const EXTRA: &[&str] = &[
     "x",
     "p",
     "rope",
@@ -120,6 +87,16 @@ const VOCAB: &[&str] = &[
     "@",
     "°",
 ];
+
+fn vocab() -> Vec<&'static str> {
+    use carvec::syntax::lexer::{KEYWORDS, SOFT_KEYWORDS};
+    KEYWORDS
+        .iter()
+        .chain(SOFT_KEYWORDS)
+        .chain(EXTRA)
+        .copied()
+        .collect()
+}
 
 fn corpus() -> Vec<String> {
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
@@ -203,7 +180,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(192))]
 
     #[test]
-    fn token_soup_never_panics(words in prop::collection::vec(prop::sample::select(VOCAB), 0..60),
+    fn token_soup_never_panics(words in prop::collection::vec(prop::sample::select(vocab()), 0..60),
                                glue in prop::collection::vec(prop::bool::ANY, 60)) {
         let mut text = String::new();
         for (i, w) in words.iter().enumerate() {
