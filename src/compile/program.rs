@@ -62,28 +62,55 @@ fn chain_notes(d: Diagnostic, cut: &Cut) -> Diagnostic {
     d
 }
 
-/// Compiles a drawing. Returns the result (if there is no error) and the diagnostics
-/// (warnings, or the errors that stopped the compile).
-pub fn compile(drawing: &Drawing, opts: &CompileOptions) -> (Option<Compiled>, Vec<Diagnostic>) {
-    let mut diags = Vec::new();
-    let owned;
-    let (model, library_name): (&SkillModel, String) = match &drawing.settings.skills {
-        SkillsChoice::Default => (builtin_model(), BUILTIN_NAME.to_string()),
+/// The skill model a drawing asks for (`skills default` or a library file), with the name
+/// the output header gives it.
+pub enum ModelChoice<'a> {
+    /// The built-in library.
+    Builtin(&'a SkillModel),
+    /// A library loaded from a file.
+    Loaded(Box<SkillModel>),
+}
+
+impl ModelChoice<'_> {
+    /// The model.
+    pub fn model(&self) -> &SkillModel {
+        match self {
+            ModelChoice::Builtin(m) => m,
+            ModelChoice::Loaded(m) => m,
+        }
+    }
+}
+
+/// Resolves the drawing's `skills` setting to a model and the library's display name; a
+/// library file that does not load is an E0601 at the setting.
+pub fn resolve_library(
+    drawing: &Drawing,
+) -> Result<(ModelChoice<'static>, String), Box<Diagnostic>> {
+    match &drawing.settings.skills {
+        SkillsChoice::Default => Ok((
+            ModelChoice::Builtin(builtin_model()),
+            BUILTIN_NAME.to_string(),
+        )),
         SkillsChoice::File { path, span } => match load_library(path) {
-            Ok(lib) => {
-                owned = SkillModel::new(lib);
-                (&owned, path.display().to_string())
-            }
-            Err(e) => {
-                diags.push(
-                    Diagnostic::error(codes::LIBRARY_INVALID, *span, e.to_string()).with_help(
-                        "relearn the library with `carvec learn`, or use `skills default`",
-                    ),
-                );
-                return (None, diags);
-            }
+            Ok(lib) => Ok((
+                ModelChoice::Loaded(Box::new(SkillModel::new(lib))),
+                path.display().to_string(),
+            )),
+            Err(e) => Err(Box::new(
+                Diagnostic::error(codes::LIBRARY_INVALID, *span, e.to_string())
+                    .with_help("relearn the library with `carvec learn`, or use `skills default`"),
+            )),
         },
-    };
+    }
+}
+
+/// Adapts every cut of a drawing (recognition, conditioning, timing, adjustments,
+/// placement) without joining them: the stage `carvec explain` and the language server
+/// stop at. Returns the cuts that adapted, in program order, and the diagnostics: W0701
+/// for an out-of-distribution cut, E0701 for an unknown `skill`, E0702 for a cut the
+/// math cannot adapt.
+pub fn adapt_all(drawing: &Drawing, model: &SkillModel) -> (Vec<AdaptedCut>, Vec<Diagnostic>) {
+    let mut diags = Vec::new();
     let mut cuts = Vec::with_capacity(drawing.cuts.len());
     for (i, cut) in drawing.cuts.iter().enumerate() {
         match adapt_cut(cut, i, &drawing.settings, model) {
@@ -136,6 +163,18 @@ pub fn compile(drawing: &Drawing, opts: &CompileOptions) -> (Option<Compiled>, V
             )),
         }
     }
+    (cuts, diags)
+}
+
+/// Compiles a drawing. Returns the result (if there is no error) and the diagnostics
+/// (warnings, or the errors that stopped the compile).
+pub fn compile(drawing: &Drawing, opts: &CompileOptions) -> (Option<Compiled>, Vec<Diagnostic>) {
+    let (choice, library_name) = match resolve_library(drawing) {
+        Ok(c) => c,
+        Err(d) => return (None, vec![*d]),
+    };
+    let model = choice.model();
+    let (cuts, mut diags) = adapt_all(drawing, model);
     if diags.iter().any(Diagnostic::is_error) || drawing.cuts.is_empty() {
         return (None, diags);
     }
