@@ -20,6 +20,7 @@ pub mod drawing;
 pub mod eval;
 pub mod geom;
 pub mod library;
+pub mod lsp;
 pub mod mixture;
 pub mod motion;
 pub mod promp;

@@ -99,6 +99,8 @@ pub struct Ctx {
     pub programs: Vec<(FileId, std::rc::Rc<crate::syntax::ast::Program>)>,
     /// Files being loaded, with the `use` that loads each (for cycles and depth).
     pub loading: Vec<(FileId, Option<Span>)>,
+    /// Every file loaded by a `use`, with the span of the `use` path that first loaded it.
+    pub used_at: Vec<(FileId, Span)>,
 }
 
 impl Ctx {
@@ -124,6 +126,7 @@ impl Ctx {
             chain: Vec::new(),
             programs: Vec::new(),
             loading: Vec::new(),
+            used_at: Vec::new(),
         }
     }
 

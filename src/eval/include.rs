@@ -302,6 +302,7 @@ impl Ctx {
             },
         };
         let id = self.sources.add(file);
+        self.used_at.push((id, path.span));
         self.module_ids.insert(key, id);
         self.loading.push((id, Some(path.span)));
         let r = self.load(id, false);

@@ -34,9 +34,11 @@ pub use limits::EvalLimits;
 
 use crate::diag::{codes, has_errors, Diagnostic, Severity};
 use crate::drawing::Drawing;
-use crate::span::{SourceFile, SourceMap};
+use crate::span::{FileId, SourceFile, SourceMap, Span};
+use crate::syntax::ast::Program;
 use context::Ctx;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
 
 /// The outcome of evaluating a program.
 #[derive(Debug, Clone)]
@@ -47,6 +49,12 @@ pub struct Evaluated {
     pub drawing: Option<Drawing>,
     /// Errors and warnings of all stages so far, in the order found.
     pub diagnostics: Vec<Diagnostic>,
+    /// The parsed program of every loaded file, in loading order (the main file first
+    /// when it parsed), so that tools (the language server) need not parse again.
+    pub programs: Vec<(FileId, Program)>,
+    /// Every file loaded by a `use`, with the span of the `use` path that first loaded
+    /// it (to point at the `use` for a problem inside that file).
+    pub used_at: Vec<(FileId, Span)>,
 }
 
 impl Evaluated {
@@ -83,7 +91,7 @@ fn unreadable(name: String, why: String) -> Evaluated {
     let id = sources.add(SourceFile::new(name.clone(), None, ""));
     let d = Diagnostic::error(
         codes::UNREADABLE_FILE,
-        crate::span::Span::new(id, 0..0),
+        Span::new(id, 0..0),
         format!("cannot read `{name}`"),
     )
     .with_note(why);
@@ -91,6 +99,8 @@ fn unreadable(name: String, why: String) -> Evaluated {
         sources,
         drawing: None,
         diagnostics: vec![d],
+        programs: Vec::new(),
+        used_at: Vec::new(),
     }
 }
 
@@ -130,10 +140,16 @@ pub fn evaluate_file(file: SourceFile, base_dir: PathBuf, limits: EvalLimits) ->
             d.severity != Severity::Error,
         )
     });
+    let programs = std::mem::take(&mut ctx.programs)
+        .into_iter()
+        .map(|(f, p)| (f, Rc::try_unwrap(p).unwrap_or_else(|p| (*p).clone())))
+        .collect();
     Evaluated {
         sources: ctx.sources,
         drawing,
         diagnostics,
+        programs,
+        used_at: ctx.used_at,
     }
 }
 
