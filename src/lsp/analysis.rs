@@ -191,7 +191,10 @@ mod tests {
     #[test]
     fn clean_program_has_adapted_cuts() {
         let a = analyze("units mm\ncut line from (8, 7) to (58, 7)\n", None);
-        let codes: Vec<_> = a.diagnostics().map(|d| (d.code.id, d.message.clone())).collect();
+        let codes: Vec<_> = a
+            .diagnostics()
+            .map(|d| (d.code.id, d.message.clone()))
+            .collect();
         assert!(codes.is_empty(), "{codes:?}");
         assert!(a.program().is_some());
         let facts = a.compile.as_ref().expect("no errors, so adapted");

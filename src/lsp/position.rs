@@ -134,7 +134,8 @@ mod tests {
         assert_eq!(ix.offset(Position::new(7, 0)), 6);
         assert_eq!(ix.offset(Position::new(u32::MAX, u32::MAX)), 6);
         assert_eq!(ix.position(1000), Position::new(1, 2));
-        let r = ix.range(5..1);
+        let (start, end) = (5, 1);
+        let r = ix.range(start..end);
         assert_eq!(r.start, r.end);
     }
 
