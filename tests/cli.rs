@@ -83,6 +83,24 @@ fn cuts_table_and_json() {
         m
     );
     assert!(cut["observations"]["frame"]["y_axis"].is_array());
+    // The local frame is averaged over the library's window, as the compile does.
+    let window = carvec::library::builtin::builtin_model()
+        .library
+        .preparation
+        .frame_window_length;
+    assert_eq!(v["frame_window"].as_f64(), Some(window));
+    let (code, out, _) = carvec(&[
+        "cuts",
+        "examples/rope.carve",
+        "--json",
+        "--frame-window",
+        "2",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["frame_window"].as_f64(), Some(0.002));
+    let (code, _, err) = carvec(&["cuts", "examples/rope.carve", "--json", "--frame-window=-1"]);
+    assert_eq!(code, 2, "{err}");
     let (code, _, _) = carvec(&["cuts", "tests/ui/eval_bad_step.carve"]);
     assert_eq!(code, 1);
 }

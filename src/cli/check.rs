@@ -5,8 +5,9 @@
 //! the program has no errors (warnings are fine), 1 when it has, 2 when the file
 //! cannot be read.
 
-use crate::diag::{json, render};
+use crate::diag::{json, render, Diagnostic};
 use crate::eval::{evaluate_path, Evaluated};
+use crate::span::SourceMap;
 use clap::{Args, ValueEnum};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -49,17 +50,19 @@ pub fn load(file: &Path) -> Result<Evaluated, ExitCode> {
 
 /// Prints the diagnostics of `ev` in `format`.
 pub fn print_diagnostics(ev: &Evaluated, format: MessageFormat) {
+    print_diagnostic_list(&ev.diagnostics, &ev.sources, format);
+}
+
+/// Prints `diags` (spans into `sources`) in `format`: rendered on stderr (colour only on
+/// a terminal), or one JSON object per line on stdout.
+pub fn print_diagnostic_list(diags: &[Diagnostic], sources: &SourceMap, format: MessageFormat) {
     match format {
         MessageFormat::Human => {
             let color = std::io::stderr().is_terminal();
-            let text = render::render_all(
-                &ev.diagnostics,
-                &ev.sources,
-                render::RenderOptions { color },
-            );
+            let text = render::render_all(diags, sources, render::RenderOptions { color });
             eprint!("{text}");
         }
-        MessageFormat::Json => print_stdout(&json::render_lines(&ev.diagnostics, &ev.sources)),
+        MessageFormat::Json => print_stdout(&json::render_lines(diags, sources)),
     }
 }
 

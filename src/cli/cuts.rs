@@ -5,7 +5,9 @@
 //! call chain. `--json` prints the whole drawing (settings and cuts, SI units) with each
 //! cut's observations sampled at equal arc length and its local frame.
 
-use super::check::{load, print_diagnostics, print_stdout, MessageFormat};
+use super::check::{load, print_diagnostic_list, print_diagnostics, print_stdout, MessageFormat};
+use crate::compile::explain::{source_ref, SourceRef};
+use crate::compile::program::resolve_library;
 use crate::drawing::{Cut, Drawing};
 use crate::geom::{sample, Curve, Observations};
 use crate::span::SourceMap;
@@ -24,10 +26,11 @@ pub struct CutsArgs {
     /// table, with each cut's observations and local frame.
     #[arg(long)]
     pub json: bool,
-    /// Arc length (mm) over which the local frame's y-axis is averaged (the skill
-    /// library's `preparation.frame_window_length`).
-    #[arg(long, value_name = "MM", default_value_t = 5.0)]
-    pub frame_window: f64,
+    /// Arc length (mm) over which the local frame's y-axis is averaged; default: the
+    /// skill library's `preparation.frame_window_length` (4.8 mm for the built-in one),
+    /// as the compile uses it.
+    #[arg(long, value_name = "MM")]
+    pub frame_window: Option<f64>,
 }
 
 /// Runs `carvec cuts`.
@@ -40,15 +43,23 @@ pub fn run(args: CutsArgs) -> ExitCode {
     let Some(drawing) = &ev.drawing else {
         return ExitCode::from(1);
     };
-    if !(args.frame_window.is_finite() && args.frame_window >= 0.0) {
-        eprintln!(
-            "error: `--frame-window` must be a length of 0 mm or more, found {}",
-            args.frame_window
-        );
-        return ExitCode::from(2);
-    }
     if args.json {
-        match drawing_json(drawing, &ev.sources, args.frame_window * 1e-3) {
+        let window = match args.frame_window {
+            Some(mm) if mm.is_finite() && mm >= 0.0 => mm * 1e-3,
+            Some(mm) => {
+                eprintln!("error: `--frame-window` must be a length of 0 mm or more, found {mm}");
+                return ExitCode::from(2);
+            }
+            // The window the compile samples with: the library's own.
+            None => match resolve_library(drawing) {
+                Ok((choice, _)) => choice.model().library.preparation.frame_window_length,
+                Err(d) => {
+                    print_diagnostic_list(&[*d], &ev.sources, MessageFormat::Human);
+                    return ExitCode::from(1);
+                }
+            },
+        };
+        match drawing_json(drawing, &ev.sources, window) {
             Ok(text) => print_stdout(&format!("{text}\n")),
             Err(e) => {
                 eprintln!("error: {e}");
@@ -130,18 +141,7 @@ pub fn table(d: &Drawing, sources: &SourceMap) -> String {
     for (i, c) in d.cuts.iter().enumerate() {
         rows.push(row(i, c, sources));
     }
-    let widths: Vec<usize> = (0..header.len())
-        .map(|k| rows.iter().map(|r| r[k].chars().count()).max().unwrap_or(0))
-        .collect();
-    let mut out = String::new();
-    for r in &rows {
-        let mut line = String::new();
-        for (k, cell) in r.iter().enumerate() {
-            let _ = write!(line, "{cell:<w$}  ", w = widths[k]);
-        }
-        out.push_str(line.trim_end());
-        out.push('\n');
-    }
+    let mut out = super::table::render(&rows, &[], false, |_, _| None);
     let _ = writeln!(
         out,
         "{} cut{}",
@@ -179,14 +179,6 @@ fn row(i: usize, c: &Cut, sources: &SourceMap) -> Vec<String> {
     ]
 }
 
-/// Where a cut was written, for JSON.
-#[derive(Serialize)]
-struct SourceRef {
-    file: String,
-    line: usize,
-    column: usize,
-}
-
 /// One cut with its observations, for JSON.
 #[derive(Serialize)]
 struct JsonCut<'a> {
@@ -213,17 +205,12 @@ struct JsonDrawing<'a> {
 pub fn drawing_json(d: &Drawing, sources: &SourceMap, window: f64) -> Result<String, String> {
     let mut cuts = Vec::with_capacity(d.cuts.len());
     for (index, c) in d.cuts.iter().enumerate() {
-        let file = sources.get(c.span.file);
-        let (line, col) = file.line_col(c.span.start as usize);
+        let source = source_ref(d, sources, index);
         let observations = sample(&c.curve, c.overrides.samples, window)
-            .map_err(|e| format!("cut {index} ({}:{}): {e}", file.name, line + 1))?;
+            .map_err(|e| format!("cut {index} ({}:{}): {e}", source.file, source.line))?;
         cuts.push(JsonCut {
             index,
-            source: SourceRef {
-                file: file.name.clone(),
-                line: line + 1,
-                column: col + 1,
-            },
+            source,
             curve: &c.curve,
             length: c.curve.length(),
             overrides: &c.overrides,

@@ -11,9 +11,11 @@ pub mod check;
 pub mod compile;
 pub mod cuts;
 pub mod demos;
+pub mod explain;
 pub mod learn;
 pub mod output;
 pub mod skills;
+pub mod table;
 
 /// carvec: compile hand-written carving programs into robot tool paths shaped by
 /// learned human carving skill.
@@ -51,6 +53,10 @@ pub enum Command {
     /// Print the lowered cuts of a program as a table, or the drawing as JSON.
     /// Example: `carvec cuts rope.carve --json`
     Cuts(cuts::CutsArgs),
+    /// Explain each cut: skill, posterior, log-likelihood against the training range,
+    /// depth, adjustments, duration (`--json` for tools).
+    /// Example: `carvec explain rope.carve`
+    Explain(explain::ExplainArgs),
     /// Demonstration sets: `carvec demos synth` generates the synthetic one.
     /// Example: `carvec demos synth --seed 7 -o demos/`
     Demos(demos::DemosArgs),
@@ -71,6 +77,7 @@ pub fn main() -> ExitCode {
         Some(Command::Check(args)) => check::run(args),
         Some(Command::Cuts(args)) => cuts::run(args),
         Some(Command::Demos(args)) => demos::run(args),
+        Some(Command::Explain(args)) => explain::run(args),
         Some(Command::Learn(args)) => learn::run(&args),
         Some(Command::Skills(args)) => skills::run(&args),
     }

@@ -83,7 +83,7 @@ pub fn workpiece_frame(settings: &Settings) -> Isometry3<f64> {
 }
 
 /// The cut's local frame on the workpiece (z up, origin on the surface).
-fn local_frame(obs: &Observations) -> Isometry3<f64> {
+pub fn local_frame(obs: &Observations) -> Isometry3<f64> {
     let f = &obs.frame;
     let m = Matrix3::new(
         f.x_axis.x, f.y_axis.x, 0.0, //

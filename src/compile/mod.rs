@@ -2,8 +2,10 @@
 //!
 //! [`adapt`] turns each drawn cut into a timed 6-DoF path in the robot base frame using
 //! the skill library; [`crate::motion`] joins the paths with travel moves, samples and
-//! checks them, and writes the output.
+//! checks them, and writes the output. [`explain`] describes the adapted cuts for
+//! `carvec explain`.
 
 pub mod adapt;
+pub mod explain;
 pub mod program;
 pub mod timing;

@@ -1,0 +1,209 @@
+//! `carvec explain FILE`: why each cut is carved the way it is.
+//!
+//! Evaluates the program, adapts every cut ([`crate::compile::program::adapt_all`], the
+//! per-cut stage without motion, so a program whose motion checks fail can still be
+//! explained) and prints one row per cut: where it was written, the skill and its
+//! posterior, the log-likelihood against the skill's training range, the
+//! out-of-distribution flag, length, depth, adjustments and duration. `--json` prints
+//! [`crate::compile::explain::Explanation`] instead (schema in `docs/compile.md`).
+//! Diagnostics go to stderr as in `carvec check`; exit code 0 when the program has no
+//! errors, 1 when it has, 2 when the file cannot be read.
+
+use super::check::{load, print_diagnostic_list, print_stdout, MessageFormat};
+use super::table::{render, stdout_colour, Style};
+use crate::compile::explain::{explain, Explanation};
+use crate::compile::program::{adapt_all, resolve_library};
+use crate::diag::Diagnostic;
+use clap::Args;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `carvec explain`.
+#[derive(Debug, Args)]
+pub struct ExplainArgs {
+    /// The `.carve` program to explain.
+    pub file: PathBuf,
+    /// Print the explanation as JSON (SI units: metres, radians, seconds) with each
+    /// cut's scores, observations, local frame and conditioned mean weights.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `carvec explain`.
+pub fn run(args: ExplainArgs) -> ExitCode {
+    let mut ev = match load(&args.file) {
+        Ok(ev) => ev,
+        Err(code) => return code,
+    };
+    let Some(drawing) = ev.drawing.take() else {
+        print_diagnostic_list(&ev.diagnostics, &ev.sources, MessageFormat::Human);
+        return ExitCode::from(1);
+    };
+    let (choice, library) = match resolve_library(&drawing) {
+        Ok(c) => c,
+        Err(d) => {
+            ev.diagnostics.push(*d);
+            print_diagnostic_list(&ev.diagnostics, &ev.sources, MessageFormat::Human);
+            return ExitCode::from(1);
+        }
+    };
+    let model = choice.model();
+    let (cuts, diags) = adapt_all(&drawing, model);
+    ev.diagnostics.extend(diags);
+    print_diagnostic_list(&ev.diagnostics, &ev.sources, MessageFormat::Human);
+    let explanation = explain(&drawing, &ev.sources, model, &library, &cuts);
+    if args.json {
+        match serde_json::to_string_pretty(&explanation) {
+            Ok(text) => print_stdout(&format!("{text}\n")),
+            Err(e) => {
+                eprintln!("error: cannot write the explanation as JSON: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    } else {
+        print_stdout(&table(&explanation, stdout_colour()));
+    }
+    if ev.diagnostics.iter().any(Diagnostic::is_error) {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// A probability: three decimals, or one significant digit when it is tiny.
+fn prob(p: f64) -> String {
+    if p == 0.0 || p >= 5e-4 {
+        format!("{p:.3}")
+    } else {
+        format!("{p:.0e}")
+    }
+}
+
+/// A length in millimetres with `decimals` places, never `-0.0`.
+fn mm(v: f64, decimals: usize) -> String {
+    let s = format!("{:.*}", decimals, v * 1e3);
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
+const HEADER: [&str; 15] = [
+    "#",
+    "source",
+    "patterns",
+    "skill",
+    "p(skill)",
+    "runner-up p",
+    "log-lik",
+    "trained min..max",
+    "ood below",
+    "OOD",
+    "length mm",
+    "depth mm",
+    "tilt deg",
+    "plane mm",
+    "time s",
+];
+const RIGHT: [bool; 15] = [
+    true, false, false, false, true, false, true, true, true, false, true, true, true, true, true,
+];
+
+/// The table of `e`: a header, one row per cut, a legend and a summary.
+pub fn table(e: &Explanation, colour: bool) -> String {
+    let mut rows: Vec<Vec<String>> = vec![HEADER.iter().map(|s| s.to_string()).collect()];
+    for c in &e.cuts {
+        let skill = e
+            .skills
+            .iter()
+            .find(|s| s.name == c.skill)
+            .expect("cuts name library skills");
+        rows.push(vec![
+            c.index.to_string(),
+            format!("{}:{}", c.source.file, c.source.line),
+            if c.call_chain.is_empty() {
+                "-".into()
+            } else {
+                c.call_chain.join(">")
+            },
+            if c.forced {
+                format!("{}*", c.skill)
+            } else {
+                c.skill.clone()
+            },
+            prob(c.posterior),
+            c.runner_up
+                .as_ref()
+                .map_or("-".into(), |r| format!("{} {}", r.skill, prob(r.posterior))),
+            format!("{:.1}", c.log_likelihood),
+            format!("{:.1}..{:.1}", skill.training_min, skill.training_max),
+            format!("{:.1}", skill.ood_threshold),
+            if c.out_of_distribution { "yes" } else { "no" }.into(),
+            mm(c.length, 1),
+            mm(c.depth, 2),
+            format!("{:.1}", c.tool_tilt.to_degrees()),
+            mm(c.plane_offset, 2),
+            format!("{:.2}", c.duration),
+        ]);
+    }
+    let ood = |r: usize| r > 0 && e.cuts[r - 1].out_of_distribution;
+    let mut out = render(&rows, &RIGHT, colour, |r, k| match (r, k) {
+        (0, _) => Some(Style::Bold),
+        (r, 9) if ood(r) => Some(Style::Warn),
+        (r, 3) if e.cuts[r - 1].forced => Some(Style::Note),
+        _ => None,
+    });
+    out.push_str(&summary(e));
+    out
+}
+
+fn summary(e: &Explanation) -> String {
+    let s = &e.summary;
+    let mut out = String::new();
+    let n = e.cuts.len();
+    let per: Vec<String> = s
+        .cuts_per_skill
+        .iter()
+        .map(|(name, k)| format!("{name} {k}"))
+        .collect();
+    let _ = writeln!(
+        out,
+        "{n} cut{}{}{}; {} forced (*: chosen by `skill`, not by recognition); {} out of distribution",
+        if n == 1 { "" } else { "s" },
+        if per.is_empty() { "" } else { ": " },
+        per.join(", "),
+        s.forced,
+        s.out_of_distribution,
+    );
+    let _ = writeln!(
+        out,
+        "skill time {:.1} s, of it {:.1} s in the wood (travel not included); library {}",
+        s.total_duration, s.total_cutting_time, e.library
+    );
+    if !s.not_adapted.is_empty() {
+        let list: Vec<String> = s.not_adapted.iter().map(usize::to_string).collect();
+        let _ = writeln!(
+            out,
+            "not adapted (see the errors above): cut{} {}",
+            if list.len() == 1 { "" } else { "s" },
+            list.join(", ")
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_formatted_without_negative_zero() {
+        assert_eq!(mm(-0.000_01, 2), "0.00");
+        assert_eq!(mm(-0.005, 2), "-5.00");
+        assert_eq!(prob(1.0), "1.000");
+        assert_eq!(prob(0.0), "0.000");
+        assert_eq!(prob(3.2e-9), "3e-9");
+    }
+}

@@ -1,0 +1,315 @@
+//! Explaining a compile, cut by cut: what `carvec explain` prints.
+//!
+//! Built on the per-cut stage ([`super::program::adapt_all`]) and not on the full
+//! compile, so that a program whose motion checks fail can still be explained: the
+//! explanation is about recognition and conditioning, which come before the path is
+//! joined and checked. For every adapted cut it gathers where the cut was written, the
+//! skill (recognised or forced), the posterior of every skill, the log-likelihood against
+//! the library's training range and the out-of-distribution threshold, the adjustments
+//! and the timing, and, for tools, the observations, the local frame and the conditioned
+//! mean weights. The JSON form is documented in `docs/compile.md`.
+
+use super::adapt::{local_frame, workpiece_frame, AdaptedCut};
+use super::program::ood_threshold;
+use crate::drawing::Drawing;
+use crate::skills::SkillModel;
+use crate::span::SourceMap;
+use nalgebra::{Isometry3, Vector3};
+use serde::Serialize;
+
+/// Version of the explanation's JSON form (`docs/compile.md`).
+pub const EXPLAIN_VERSION: u32 = 1;
+
+/// Where a cut was written.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SourceRef {
+    /// File name as given on the command line or in `use`.
+    pub file: String,
+    /// Line of the `cut` statement (1-based).
+    pub line: usize,
+    /// Column of the `cut` statement (1-based).
+    pub column: usize,
+}
+
+/// One skill of the library with the figures a cut is judged against.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SkillFacts {
+    /// Skill name.
+    pub name: String,
+    /// Mixing weight (prior probability).
+    pub weight: f64,
+    /// Smallest training log-likelihood (recognition form).
+    pub training_min: f64,
+    /// Largest training log-likelihood.
+    pub training_max: f64,
+    /// Below this log-likelihood a cut recognised as this skill is out of distribution.
+    pub ood_threshold: f64,
+    /// Mean drawn length of the skill's demonstrations (m).
+    pub cut_length_mean: f64,
+}
+
+/// One skill's score for one cut.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Score {
+    /// Skill name.
+    pub skill: String,
+    /// `log p(O | k)`, the exact joint marginal at the library's recognition sample count.
+    pub log_likelihood: f64,
+    /// `p(k | O)`.
+    pub posterior: f64,
+}
+
+/// A frame: origin and unit axes, each a point or vector in metres.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Frame {
+    /// Origin (m).
+    pub origin: [f64; 3],
+    /// Unit x-axis (across the start of the cut, to its right).
+    pub x_axis: [f64; 3],
+    /// Unit y-axis (along the start of the cut).
+    pub y_axis: [f64; 3],
+    /// Unit z-axis (up, the surface normal).
+    pub z_axis: [f64; 3],
+}
+
+impl Frame {
+    fn from_isometry(iso: &Isometry3<f64>) -> Frame {
+        let v = |a: Vector3<f64>| [a.x, a.y, a.z];
+        let r = iso.rotation;
+        Frame {
+            origin: v(iso.translation.vector),
+            x_axis: v(r * Vector3::x()),
+            y_axis: v(r * Vector3::y()),
+            z_axis: v(r * Vector3::z()),
+        }
+    }
+}
+
+/// The cut's local frame in the workpiece (drawing) frame and in the robot base frame.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Frames {
+    /// In workpiece coordinates (z = 0 on the board surface).
+    pub workpiece: Frame,
+    /// In the robot base frame (placed by the header's `workpiece`).
+    pub base: Frame,
+}
+
+/// The observations conditioned on, in the cut's local frame.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObservationsOut {
+    /// Phase `z_O` of each observation, `i / (m - 1)`.
+    pub phase: Vec<f64>,
+    /// Observed points `[x, y]` in the local frame (m).
+    pub local: Vec<[f64; 2]>,
+}
+
+/// Everything `carvec explain` says about one cut.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CutFacts {
+    /// Index of the cut in the drawing (0-based, program order).
+    pub index: usize,
+    /// Where the `cut` statement is.
+    pub source: SourceRef,
+    /// Patterns called to reach it, outermost first.
+    pub call_chain: Vec<String>,
+    /// The skill used.
+    pub skill: String,
+    /// True when the cut's `skill` override chose it.
+    pub forced: bool,
+    /// The skill recognition chose (the most probable one).
+    pub recognised: String,
+    /// Posterior of the skill used.
+    pub posterior: f64,
+    /// The most probable skill other than the one used, with its posterior.
+    pub runner_up: Option<Score>,
+    /// Log-likelihood under the skill used.
+    pub log_likelihood: f64,
+    /// Out of distribution: the recognised skill's log-likelihood is below its
+    /// threshold (the W0701 warning).
+    pub out_of_distribution: bool,
+    /// Every skill's score, in library order.
+    pub scores: Vec<Score>,
+    /// Drawn length (m).
+    pub length: f64,
+    /// Deepest point of the adapted path below the surface (m, positive = below).
+    pub depth: f64,
+    /// `tool_tilt` (rad, positive = steeper).
+    pub tool_tilt: f64,
+    /// `plane_offset` (m, negative = deeper).
+    pub plane_offset: f64,
+    /// Duration of the cut's path: approach, cut and retract (s).
+    pub duration: f64,
+    /// Time with the edge in the wood (s).
+    pub cutting_time: f64,
+    /// Largest distance in the board plane between the adapted cut and the drawing (m).
+    pub deviation: f64,
+    /// The cut's local frame.
+    pub frame: Frames,
+    /// The observations conditioned on (the cut's `samples`).
+    pub observations: ObservationsOut,
+    /// Conditioned (posterior) mean weights, `D · L` values, DoF-major as in the library.
+    pub weights: Vec<f64>,
+}
+
+/// Totals over the explained cuts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Cuts per skill used, in library order (skills with no cut are left out).
+    pub cuts_per_skill: Vec<(String, usize)>,
+    /// Sum of the cuts' path durations (s), travel not included.
+    pub total_duration: f64,
+    /// Sum of the cutting times (s).
+    pub total_cutting_time: f64,
+    /// Number of out-of-distribution cuts.
+    pub out_of_distribution: usize,
+    /// Number of cuts whose skill was forced.
+    pub forced: usize,
+    /// Cuts of the drawing that could not be adapted (see the diagnostics).
+    pub not_adapted: Vec<usize>,
+}
+
+/// The whole explanation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Explanation {
+    /// [`EXPLAIN_VERSION`].
+    pub version: u32,
+    /// The library's display name.
+    pub library: String,
+    /// State DoFs in weight order (`px py pz rx ry rz`).
+    pub state_layout: Vec<String>,
+    /// Basis functions per DoF (`L`).
+    pub basis_count: usize,
+    /// The library's skills.
+    pub skills: Vec<SkillFacts>,
+    /// The cuts that adapted, in program order.
+    pub cuts: Vec<CutFacts>,
+    /// Totals.
+    pub summary: Summary,
+}
+
+/// Gathers the explanation of the adapted `cuts` of `drawing` under `model`.
+pub fn explain(
+    drawing: &Drawing,
+    sources: &SourceMap,
+    model: &SkillModel,
+    library: &str,
+    cuts: &[AdaptedCut],
+) -> Explanation {
+    let lib = &model.library;
+    let skills: Vec<SkillFacts> = lib
+        .components
+        .iter()
+        .enumerate()
+        .map(|(k, c)| SkillFacts {
+            name: c.name.clone(),
+            weight: c.weight,
+            training_min: c.training_log_likelihood.min,
+            training_max: c.training_log_likelihood.max,
+            ood_threshold: ood_threshold(model, k),
+            cut_length_mean: c.cut_length.mean,
+        })
+        .collect();
+    let facts: Vec<CutFacts> = cuts
+        .iter()
+        .map(|a| cut_facts(drawing, sources, model, &skills, a))
+        .collect();
+    let mut per_skill = vec![0usize; skills.len()];
+    for a in cuts {
+        per_skill[a.component] += 1;
+    }
+    let adapted: Vec<usize> = cuts.iter().map(|a| a.index).collect();
+    let summary = Summary {
+        cuts_per_skill: skills
+            .iter()
+            .zip(&per_skill)
+            .filter(|(_, &n)| n > 0)
+            .map(|(s, &n)| (s.name.clone(), n))
+            .collect(),
+        total_duration: facts.iter().map(|c| c.duration).sum(),
+        total_cutting_time: facts.iter().map(|c| c.cutting_time).sum(),
+        out_of_distribution: facts.iter().filter(|c| c.out_of_distribution).count(),
+        forced: facts.iter().filter(|c| c.forced).count(),
+        not_adapted: (0..drawing.cuts.len())
+            .filter(|i| adapted.binary_search(i).is_err())
+            .collect(),
+    };
+    Explanation {
+        version: EXPLAIN_VERSION,
+        library: library.to_string(),
+        state_layout: lib.state_layout.clone(),
+        basis_count: lib.basis.count,
+        skills,
+        cuts: facts,
+        summary,
+    }
+}
+
+/// Where cut `i` of `drawing` was written.
+pub fn source_ref(drawing: &Drawing, sources: &SourceMap, i: usize) -> SourceRef {
+    let span = drawing.cuts[i].span;
+    let file = sources.get(span.file);
+    let (line, col) = file.line_col(span.start as usize);
+    SourceRef {
+        file: file.name.clone(),
+        line: line + 1,
+        column: col + 1,
+    }
+}
+
+fn cut_facts(
+    drawing: &Drawing,
+    sources: &SourceMap,
+    model: &SkillModel,
+    skills: &[SkillFacts],
+    a: &AdaptedCut,
+) -> CutFacts {
+    let cut = &drawing.cuts[a.index];
+    let rec = &a.recognition;
+    let scores: Vec<Score> = rec
+        .scores
+        .iter()
+        .zip(skills)
+        .map(|(s, k)| Score {
+            skill: k.name.clone(),
+            log_likelihood: s.log_likelihood,
+            posterior: s.posterior,
+        })
+        .collect();
+    let runner_up = scores
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k != a.component)
+        .max_by(|x, y| x.1.posterior.total_cmp(&y.1.posterior))
+        .map(|(_, s)| s.clone());
+    let workpiece = local_frame(&a.observations);
+    let base = workpiece_frame(&drawing.settings) * workpiece;
+    CutFacts {
+        index: a.index,
+        source: source_ref(drawing, sources, a.index),
+        call_chain: cut.call_chain.iter().map(|f| f.pattern.clone()).collect(),
+        skill: skills[a.component].name.clone(),
+        forced: a.forced,
+        recognised: skills[rec.best].name.clone(),
+        posterior: rec.scores[a.component].posterior,
+        runner_up,
+        log_likelihood: rec.scores[a.component].log_likelihood,
+        out_of_distribution: rec.best_score().log_likelihood < ood_threshold(model, rec.best),
+        scores,
+        length: a.length,
+        depth: a.depth,
+        tool_tilt: cut.overrides.tool_tilt,
+        plane_offset: cut.overrides.plane_offset,
+        duration: a.clock.duration(),
+        cutting_time: a.clock.cut_end() - a.clock.cut_start(),
+        deviation: a.deviation,
+        frame: Frames {
+            workpiece: Frame::from_isometry(&workpiece),
+            base: Frame::from_isometry(&base),
+        },
+        observations: ObservationsOut {
+            phase: a.observations.phase.clone(),
+            local: a.observations.local.iter().map(|p| [p.x, p.y]).collect(),
+        },
+        weights: a.weights.iter().copied().collect(),
+    }
+}
