@@ -200,7 +200,7 @@ mod tests {
 
     #[test]
     fn numbers_are_formatted_without_negative_zero() {
-        assert_eq!(mm(-0.000_01, 2), "0.00");
+        assert_eq!(mm(-0.000_001, 2), "0.00");
         assert_eq!(mm(-0.005, 2), "-5.00");
         assert_eq!(prob(1.0), "1.000");
         assert_eq!(prob(0.0), "0.000");
