@@ -58,10 +58,17 @@ pub struct Limits {
     pub max_depth: f64,
     /// Largest allowed `tool_tilt` magnitude (rad).
     pub max_tilt: f64,
+    /// Largest sideways tilt of the blade on a cut's path (rad): the angle of the tool's
+    /// x-axis (across the blade) out of the board plane.
+    pub max_side_tilt: f64,
     /// Largest Cartesian tool speed (m/s).
     pub max_speed: f64,
     /// Largest Cartesian tool acceleration (m/s²).
     pub max_accel: f64,
+    /// Largest tool angular speed (rad/s).
+    pub max_angular_speed: f64,
+    /// Largest tool angular acceleration (rad/s²).
+    pub max_angular_accel: f64,
 }
 
 /// The tool and its mounting.

@@ -81,7 +81,7 @@ fn a_failed_compile_writes_nothing_and_keeps_the_old_output() {
     assert_eq!(run.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(
-        stderr.contains("E0710") && stderr.contains("deeper than the limit"),
+        stderr.contains("E0711") && stderr.contains("deeper than the limit"),
         "{stderr}"
     );
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "previous output\n");

@@ -284,6 +284,41 @@ fn travel_through_board_and_too_deep() {
 }
 
 #[test]
+fn side_tilt_on_cut_paths_only() {
+    // The good path's blade leans asin(sin 0.2) = 11.5° (pitch 0.2 rad), within 15°.
+    let lean = |t: &mut Trajectory, r: std::ops::Range<usize>, pitch: f64| {
+        for s in &mut t.samples[r] {
+            let yaw = s.pose.orientation.euler_angles().2;
+            s.pose.orientation = UnitQuaternion::from_euler_angles(0.3, pitch, yaw);
+        }
+    };
+    let mut t = good();
+    lean(&mut t, 0..N + 1, 20f64.to_radians());
+    let i = issues(&t);
+    let tilts: Vec<&Issue> = i.iter().filter(|x| x.kind == IssueKind::SideTilt).collect();
+    let places: Vec<Location> = tilts.iter().map(|x| x.location).collect();
+    // Travel and home moves may lean (the tool is in the air); cuts may not.
+    assert_eq!(
+        places,
+        vec![Location::Cut { cut: 0 }, Location::Cut { cut: 1 }]
+    );
+    assert!(
+        (tilts[0].value.to_degrees() - 20.0).abs() < 1e-9,
+        "{tilts:?}"
+    );
+    assert!((tilts[0].limit.to_degrees() - 15.0).abs() < 1e-9);
+    assert_eq!((tilts[0].first_sample, tilts[0].count), (100, 50));
+    assert!(tilts[0].message().contains("tilts 20.0° to one side"));
+    // Leaning the other way counts the same; just under the limit passes.
+    let mut t = good();
+    lean(&mut t, 0..N + 1, -16f64.to_radians());
+    assert_eq!(kinds(&issues(&t)), vec![IssueKind::SideTilt]);
+    let mut t = good();
+    lean(&mut t, 0..N + 1, 14.9f64.to_radians());
+    assert_eq!(issues(&t), vec![]);
+}
+
+#[test]
 fn timing() {
     let mut t = good();
     t.samples[77].t += 0.003;

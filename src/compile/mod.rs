@@ -2,10 +2,12 @@
 //!
 //! [`adapt`] turns each drawn cut into a timed 6-DoF path in the robot base frame using
 //! the skill library; [`crate::motion`] joins the paths with travel moves, samples and
-//! checks them, and writes the output. [`explain`] describes the adapted cuts for
+//! checks them, and writes the output; [`checks`] turns the check issues into
+//! diagnostics, one stable code per kind. [`explain`] describes the adapted cuts for
 //! `carvec explain`.
 
 pub mod adapt;
+pub mod checks;
 pub mod explain;
 pub mod program;
 pub mod timing;

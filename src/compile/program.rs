@@ -5,6 +5,7 @@
 //! pattern call chain, so that the caller writes the output only when it is sane.
 
 use super::adapt::{adapt_cut, AdaptError, AdaptedCut};
+use super::checks;
 use crate::diag::{codes, did_you_mean, Diagnostic};
 use crate::drawing::{Cut, Drawing, SkillsChoice};
 use crate::library::builtin::{builtin_model, BUILTIN_NAME};
@@ -51,7 +52,8 @@ pub fn ood_threshold(model: &SkillModel, k: usize) -> f64 {
     s.min - OOD_MARGIN_STD * s.std.max(1.0)
 }
 
-fn chain_notes(d: Diagnostic, cut: &Cut) -> Diagnostic {
+/// Labels a diagnostic with the pattern calls that produced the cut.
+pub(crate) fn chain_notes(d: Diagnostic, cut: &Cut) -> Diagnostic {
     let mut d = d;
     for frame in cut.call_chain.iter().rev() {
         d = d.with_label(
@@ -188,36 +190,9 @@ pub fn compile(drawing: &Drawing, opts: &CompileOptions) -> (Option<Compiled>, V
             return (None, diags);
         }
     };
-    // One message per kind of problem and place: the worst run of samples.
-    let mut worst: Vec<motion::Issue> = Vec::new();
-    for issue in motion::check(&trajectory, &Thresholds::from_settings(&drawing.settings)) {
-        match worst
-            .iter_mut()
-            .find(|w| w.kind == issue.kind && w.location == issue.location)
-        {
-            Some(w) => {
-                let count = w.count + issue.count;
-                if (issue.value - issue.limit).abs() > (w.value - w.limit).abs() {
-                    *w = issue;
-                }
-                w.count = count;
-            }
-            None => worst.push(issue),
-        }
-    }
-    for issue in worst {
-        let cut_index = issue
-            .location
-            .responsible_cut()
-            .unwrap_or(drawing.cuts.len() - 1);
-        let cut = &drawing.cuts[cut_index];
-        diags.push(chain_notes(
-            Diagnostic::error(codes::PATH_CHECK, cut.span, issue.message())
-                .with_primary_label(format!("in {}", issue.location.describe()))
-                .with_note(format!("check `{}`", issue.kind.name())),
-            cut,
-        ));
-    }
+    // One message per kind of problem and place (the worst run), each with its own code.
+    let issues = motion::check(&trajectory, &Thresholds::from_settings(&drawing.settings));
+    diags.extend(checks::diagnostics(issues, drawing));
     if diags.iter().any(Diagnostic::is_error) {
         return (None, diags);
     }

@@ -106,7 +106,22 @@ codes! {
     UNKNOWN_SKILL = "E0701", "a `skill` override that names no skill of the library";
     CUT_NOT_ADAPTABLE = "E0702", "a cut whose skill cannot be adapted to the drawing";
     MOTION_FAILED = "E0703", "the travel moves between the cuts cannot be planned";
-    PATH_CHECK = "E0710", "the tool path fails a safety check (speed, depth, jumps, board)";
+    // Trajectory checks, one code per kind (E0710 was the single code before; retired).
+    CUT_TOO_DEEP = "E0711", "a cut's path deeper below the surface than `limits max_depth`";
+    TRAVEL_THROUGH_BOARD = "E0712", "a travel or home move closer to the board than `travel clearance`";
+    SIDE_TILT = "E0713", "a cut's path leaning the blade to one side beyond `limits max_side_tilt`";
+    SPEED_LIMIT = "E0714", "a Cartesian tool speed beyond `limits max_speed`";
+    ACCELERATION_LIMIT = "E0715", "a Cartesian tool acceleration beyond `limits max_accel`";
+    ANGULAR_SPEED_LIMIT = "E0716", "a tool angular speed beyond `limits max_angular_speed`";
+    ANGULAR_ACCELERATION_LIMIT = "E0717", "a tool angular acceleration beyond `limits max_angular_accel`";
+    POSITION_JUMP = "E0718", "the tool moving more than 10 mm between two output samples";
+    ORIENTATION_JUMP = "E0719", "the tool turning more than 5° between two output samples";
+    // Internal guards: not reachable from a valid program (carvec builds the path so).
+    NOT_AT_REST = "E0730", "the program not starting or ending at rest (internal guard)";
+    SAMPLE_TIMING = "E0731", "sample times off the declared sample period (internal guard)";
+    NON_FINITE_POSE = "E0732", "a pose that is NaN or infinite (internal guard)";
+    NON_UNIT_QUATERNION = "E0733", "an orientation that is not a unit quaternion (internal guard)";
+    QUATERNION_SIGN_FLIP = "E0734", "consecutive quaternions of opposite sign (internal guard)";
     // -- end of compile checks --
 
     // Warnings.

@@ -192,8 +192,13 @@ impl Ctx {
     pub fn finish_settings(&mut self) -> (Settings, Vec<Cut>) {
         let (max_depth, depth_span) = self.value_num("limits", "max_depth", DEFAULT_MAX_DEPTH);
         let (max_tilt, tilt_span) = self.value_num("limits", "max_tilt", DEFAULT_MAX_TILT);
+        let (max_side_tilt, _) = self.value_num("limits", "max_side_tilt", DEFAULT_MAX_SIDE_TILT);
         let (max_speed, speed_span) = self.value_num("limits", "max_speed", FR3_MAX_SPEED);
         let (max_accel, _) = self.value_num("limits", "max_accel", FR3_MAX_ACCEL);
+        let (max_angular_speed, _) =
+            self.value_num("limits", "max_angular_speed", FR3_MAX_ANGULAR_SPEED);
+        let (max_angular_accel, _) =
+            self.value_num("limits", "max_angular_accel", FR3_MAX_ANGULAR_ACCEL);
         let (safe_z, safe_span) = self.value_num("travel", "safe_z", DEFAULT_SAFE_Z);
         let (clearance, clear_span) = self.value_num("travel", "clearance", DEFAULT_CLEARANCE);
         let (travel_speed, tspeed_span) = self.value_num("travel", "speed", DEFAULT_TRAVEL_SPEED);
@@ -281,8 +286,11 @@ impl Ctx {
             limits: Limits {
                 max_depth,
                 max_tilt,
+                max_side_tilt,
                 max_speed,
                 max_accel,
+                max_angular_speed,
+                max_angular_accel,
             },
             tool: Tool {
                 name: tool_name,

@@ -27,6 +27,10 @@ pub enum Kind {
     Speed,
     /// An acceleration: length/time² or a plain number in m/s².
     Accel,
+    /// An angular speed: angle/time or a plain number in rad/s.
+    AngularSpeed,
+    /// An angular acceleration: angle/time² or a plain number in rad/s².
+    AngularAccel,
     /// A 2D point of lengths.
     Point2,
     /// A 3D point of lengths.
@@ -82,10 +86,17 @@ pub const DEFAULT_CLEARANCE: f64 = 5.0 * MM;
 pub const DEFAULT_MAX_DEPTH: f64 = 8.0 * MM;
 /// Default largest `tool_tilt` (the study used +2 to +4 degrees).
 pub const DEFAULT_MAX_TILT: f64 = 10.0 * DEG;
+/// Default largest sideways tilt of the blade on a cut's path: the examples' cuts lean at
+/// most 6 degrees; a path that leans far more is the study's "tilting to one side" failure.
+pub const DEFAULT_MAX_SIDE_TILT: f64 = 15.0 * DEG;
 /// The Franka FR3's Cartesian translation speed limit (libfranka `kMaxTranslationalVelocity`).
 pub const FR3_MAX_SPEED: f64 = 3.0;
 /// The Franka FR3's Cartesian translation acceleration limit (m/s²).
 pub const FR3_MAX_ACCEL: f64 = 9.0;
+/// The FR3's Cartesian rotational speed limit (rad/s, libfranka's `kMaxRotationalVelocity`).
+pub const FR3_MAX_ANGULAR_SPEED: f64 = 2.5;
+/// The FR3's Cartesian rotational acceleration limit (rad/s²).
+pub const FR3_MAX_ANGULAR_ACCEL: f64 = 17.0;
 /// Default shaft pitch from the flange axis (DESIGN "Tool and frames").
 pub const DEFAULT_TCP_PITCH: f64 = 60.0 * DEG;
 /// Default distance from the flange to the cutting edge along the shaft.
@@ -107,8 +118,23 @@ const HOME: &[Spec] = &[spec("at", Kind::Point3, -L2, false, L2)];
 const LIMITS: &[Spec] = &[
     spec("max_depth", Kind::Length, 0.0, true, 100.0 * MM),
     spec("max_tilt", Kind::Angle, 0.0, false, 45.0 * DEG),
+    spec("max_side_tilt", Kind::Angle, 0.0, true, 90.0 * DEG),
     spec("max_speed", Kind::Speed, 0.0, true, FR3_MAX_SPEED),
     spec("max_accel", Kind::Accel, 0.0, true, FR3_MAX_ACCEL),
+    spec(
+        "max_angular_speed",
+        Kind::AngularSpeed,
+        0.0,
+        true,
+        FR3_MAX_ANGULAR_SPEED,
+    ),
+    spec(
+        "max_angular_accel",
+        Kind::AngularAccel,
+        0.0,
+        true,
+        FR3_MAX_ANGULAR_ACCEL,
+    ),
 ];
 const TOOL: &[Spec] = &[
     spec("name", Kind::Text, 0.0, false, 0.0),
@@ -180,7 +206,19 @@ fn dim_of(kind: Kind) -> Dim {
         Kind::Angle => Dim::ANGLE,
         Kind::Speed => Dim::SPEED,
         Kind::Accel => Dim::new(1, 0, -2),
+        Kind::AngularSpeed => Dim::new(0, 1, -1),
+        Kind::AngularAccel => Dim::new(0, 1, -2),
         _ => Dim::LENGTH,
+    }
+}
+
+/// The SI unit a plain number means for the kinds that have no unit suffix of their own.
+fn plain_unit(kind: Kind) -> Option<&'static str> {
+    match kind {
+        Kind::Accel => Some("m/s²"),
+        Kind::AngularSpeed => Some("rad/s"),
+        Kind::AngularAccel => Some("rad/s²"),
+        _ => None,
     }
 }
 
@@ -189,7 +227,7 @@ impl Ctx {
     pub fn range_text(&self, spec: &Spec) -> String {
         let f = |v: f64| match spec.kind {
             Kind::Count => format!("{v}"),
-            Kind::Accel => format!("{v}m/s²"),
+            k if plain_unit(k).is_some() => format!("{v}{}", plain_unit(k).unwrap_or("")),
             k => fmt_number(Number::new(v, dim_of(k)), self.units),
         };
         if spec.min_open {
@@ -252,15 +290,16 @@ impl Ctx {
                 self.check_range(spec, v, n, e.span)?;
                 SetVal::Num(v)
             }
-            Kind::Accel => {
+            Kind::Accel | Kind::AngularSpeed | Kind::AngularAccel => {
                 let n = self.expect_number(e)?;
-                let v = if n.dim.is_none() || n.dim == dim_of(Kind::Accel) {
+                let v = if n.dim.is_none() || n.dim == dim_of(spec.kind) {
                     n.value
                 } else {
-                    return Err(self.wrong_dim(n, dim_of(Kind::Accel), e.span));
+                    return Err(self.wrong_dim(n, dim_of(spec.kind), e.span));
                 };
                 if !(v > spec.min && v <= spec.max) {
-                    return Err(self.out_of_range(spec, format!("{v}m/s²"), e.span));
+                    let unit = plain_unit(spec.kind).unwrap_or("");
+                    return Err(self.out_of_range(spec, format!("{v}{unit}"), e.span));
                 }
                 SetVal::Num(v)
             }

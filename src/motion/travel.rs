@@ -70,7 +70,8 @@ pub struct MotionConfig {
 
 impl MotionConfig {
     /// The configuration for a program's settings at an output period (s). The travel
-    /// acceleration is [`DEFAULT_TRAVEL_ACCEL`], lowered to the arm's limit if that is less.
+    /// acceleration and angular bounds are the defaults, lowered to the program's limits
+    /// where those are less.
     pub fn from_settings(settings: &Settings, period: f64) -> Self {
         MotionConfig {
             period,
@@ -79,8 +80,10 @@ impl MotionConfig {
             clearance: settings.travel.clearance,
             travel_speed: settings.travel.speed,
             travel_accel: DEFAULT_TRAVEL_ACCEL.min(settings.limits.max_accel),
-            travel_angular_speed: DEFAULT_TRAVEL_ANGULAR_SPEED,
-            travel_angular_accel: DEFAULT_TRAVEL_ANGULAR_ACCEL,
+            travel_angular_speed: DEFAULT_TRAVEL_ANGULAR_SPEED
+                .min(settings.limits.max_angular_speed),
+            travel_angular_accel: DEFAULT_TRAVEL_ANGULAR_ACCEL
+                .min(settings.limits.max_angular_accel),
             home: settings.home.map(Vector3::from),
         }
     }

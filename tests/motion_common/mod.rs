@@ -34,8 +34,11 @@ pub fn settings(home: Option<[f64; 3]>) -> Settings {
         limits: Limits {
             max_depth: 0.0068,
             max_tilt: 10f64.to_radians(),
+            max_side_tilt: 15f64.to_radians(),
             max_speed: 3.0,
             max_accel: 9.0,
+            max_angular_speed: 2.5,
+            max_angular_accel: 17.0,
         },
         tool: Tool {
             name: "gouge".into(),

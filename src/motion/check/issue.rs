@@ -33,11 +33,14 @@ pub enum IssueKind {
     TravelThroughBoard,
     /// A cut's path goes deeper below the surface than the depth limit.
     TooDeep,
+    /// A cut's path leans the blade to one side (its x-axis out of the board plane) more
+    /// than the side-tilt limit.
+    SideTilt,
 }
 
 impl IssueKind {
     /// Every kind, in catalogue order.
-    pub const ALL: [IssueKind; 13] = [
+    pub const ALL: [IssueKind; 14] = [
         IssueKind::Timing,
         IssueKind::NonFinite,
         IssueKind::NonUnitQuaternion,
@@ -51,6 +54,7 @@ impl IssueKind {
         IssueKind::NotAtRest,
         IssueKind::TravelThroughBoard,
         IssueKind::TooDeep,
+        IssueKind::SideTilt,
     ];
 
     /// The stable snake_case name (never changes meaning once released).
@@ -69,6 +73,7 @@ impl IssueKind {
             IssueKind::NotAtRest => "not_at_rest",
             IssueKind::TravelThroughBoard => "travel_through_board",
             IssueKind::TooDeep => "too_deep",
+            IssueKind::SideTilt => "side_tilt",
         }
     }
 
@@ -179,9 +184,11 @@ impl Issue {
                 deg(v),
                 deg(l)
             ),
-            IssueKind::Speed => {
-                format!("tool speed {v:.3} m/s at {t:.3} s exceeds the limit of {l:.3} m/s")
-            }
+            IssueKind::Speed => format!(
+                "tool speed {:.1} mm/s at {t:.3} s exceeds the limit of {:.1} mm/s",
+                v * 1e3,
+                l * 1e3
+            ),
             IssueKind::Acceleration => format!(
                 "tool acceleration {v:.2} m/s² at {t:.3} s exceeds the limit of {l:.2} m/s²"
             ),
@@ -212,6 +219,11 @@ impl Issue {
                 "the tool reaches {} below the surface at {t:.3} s, deeper than the limit of {}",
                 mm(v),
                 mm(l)
+            ),
+            IssueKind::SideTilt => format!(
+                "the blade tilts {} to one side at {t:.3} s, more than the limit of {}",
+                deg(v),
+                deg(l)
             ),
         };
         let over = if self.count > 1 {

@@ -4,7 +4,8 @@
 //! timing at the declared period, finite values, unit quaternions without sign flips, no
 //! pose jumps between consecutive samples, Cartesian and angular speed and acceleration
 //! (finite differences) within the arm's limits, rest at both ends, travel never closer to
-//! the board than the clearance, and cuts never deeper than the depth limit. Each
+//! the board than the clearance, cuts never deeper than the depth limit nor leaning the
+//! blade to one side beyond the side-tilt limit. Each
 //! [`Issue`] names its [`Location`] (the cut, or the travel between two cuts, that caused
 //! it) so the compile can report it at that cut's source span; runs of consecutive
 //! offending samples of one kind and place are merged into one issue with the worst value.
@@ -19,11 +20,7 @@ use crate::drawing::Settings;
 use nalgebra::Vector3;
 use serde::Serialize;
 
-/// The FR3's published Cartesian angular speed limit (rad/s, libfranka's
-/// `kMaxRotationalVelocity` before its safety margins).
-pub const FR3_MAX_ANGULAR_SPEED: f64 = 2.5;
-/// The FR3's published Cartesian angular acceleration limit (rad/s²).
-pub const FR3_MAX_ANGULAR_ACCEL: f64 = 17.0;
+pub use crate::eval::settings::{FR3_MAX_ANGULAR_ACCEL, FR3_MAX_ANGULAR_SPEED};
 /// Default largest position step between consecutive samples (m).
 pub const DEFAULT_MAX_STEP: f64 = 0.010;
 /// Default largest orientation step between consecutive samples (rad, 5°).
@@ -40,6 +37,8 @@ pub struct Thresholds {
     pub clearance: f64,
     /// Deepest allowed TCP position below the surface on a cut's path (m, positive).
     pub max_depth: f64,
+    /// Largest sideways tilt of the blade on a cut's path (rad).
+    pub max_side_tilt: f64,
     /// Largest Cartesian speed (m/s).
     pub max_speed: f64,
     /// Largest Cartesian acceleration (m/s²).
@@ -61,17 +60,18 @@ pub struct Thresholds {
 }
 
 impl Thresholds {
-    /// The thresholds of a program: board, clearance and limits from its settings, angular
-    /// limits the FR3's, steps and tolerances the defaults above.
+    /// The thresholds of a program: board, clearance and limits from its settings, steps
+    /// and tolerances the defaults above.
     pub fn from_settings(settings: &Settings) -> Self {
         Thresholds {
             surface_z: settings.workpiece.surface_z,
             clearance: settings.travel.clearance,
             max_depth: settings.limits.max_depth,
+            max_side_tilt: settings.limits.max_side_tilt,
             max_speed: settings.limits.max_speed,
             max_accel: settings.limits.max_accel,
-            max_angular_speed: FR3_MAX_ANGULAR_SPEED,
-            max_angular_accel: FR3_MAX_ANGULAR_ACCEL,
+            max_angular_speed: settings.limits.max_angular_speed,
+            max_angular_accel: settings.limits.max_angular_accel,
             max_step: DEFAULT_MAX_STEP,
             max_step_angle: DEFAULT_MAX_STEP_ANGLE,
             rest_speed: DEFAULT_REST_SPEED,
@@ -180,6 +180,13 @@ fn unit(s: &Sample, th: &Thresholds) -> bool {
     (s.pose.orientation.quaternion().norm() - 1.0).abs() <= th.unit_tolerance
 }
 
+/// The angle of the tool's x-axis (across the blade) out of the horizontal board plane
+/// (rad): how far the blade leans to one side.
+fn side_tilt(s: &Sample) -> f64 {
+    let x = s.pose.orientation * Vector3::x();
+    x.z.abs().min(1.0).asin()
+}
+
 /// Linear velocity, angular velocity and the interval they were taken over.
 type Rates = (Vector3<f64>, Vector3<f64>, f64);
 
@@ -226,6 +233,11 @@ pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
             if s.kind.is_cut_path() {
                 if -height > th.max_depth + 1e-9 {
                     out.push(finding(IssueKind::TooDeep, n, t, -height, th.max_depth));
+                }
+                let lean = side_tilt(s);
+                if lean > th.max_side_tilt {
+                    let limit = th.max_side_tilt;
+                    out.push(finding(IssueKind::SideTilt, n, t, lean, limit));
                 }
             } else if height < th.clearance - 1e-9 {
                 out.push(finding(

@@ -1,0 +1,177 @@
+//! Compile UI tests: every `tests/compile_ui/*.carve` evaluates cleanly, is compiled with
+//! `compile()` (as `carvec FILE -o OUT` does), and its rendered diagnostics (no colour)
+//! are compared with an insta snapshot in `tests/compile_ui/snapshots/`.
+//!
+//! These are the compile-stage codes (`E06xx` library loading, `E07xx` compile checks,
+//! `W07xx`) that `tests/ui.rs` exempts. A case must produce a compile diagnostic; a case
+//! that compiles clean fails. A second test checks that every compile-stage code has a
+//! case here, except the internal guards (unit tests on `motion::check` with constructed
+//! trajectories in `tests/motion_checks.rs` trigger those) and the two listed below.
+
+use carvec::compile::checks;
+use carvec::compile::program::{compile, CompileOptions, DEFAULT_PERIOD};
+use carvec::diag::codes::ALL;
+use carvec::diag::render::{render_all, RenderOptions};
+use carvec::eval::evaluate_path;
+use carvec::motion::{IssueKind, SegmentKind};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+/// Compile-stage codes no small valid program reaches, each with the reason:
+/// E0702 needs a library whose numbers are degenerate for a cut (a valid library is
+/// checked positive definite on loading); E0703 needs travel the motion stage cannot
+/// plan (the header's ranges rule out a zero speed) or a program of over 20 million
+/// samples (tested in the motion unit tests).
+const NOT_FROM_SOURCE: &[&str] = &["E0702", "E0703"];
+
+fn compile_stage(id: &str) -> bool {
+    ["E06", "E07", "W07"].iter().any(|p| id.starts_with(p))
+}
+
+fn cases() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir("tests/compile_ui")
+        .expect("tests/compile_ui exists")
+        .map(|e| e.expect("readable entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "carve"))
+        .map(|p| Path::new("tests/compile_ui").join(p.file_name().expect("a file name")))
+        .collect();
+    v.sort();
+    v
+}
+
+/// The rendered diagnostics of evaluating and compiling a case, and their codes.
+fn render(path: &Path) -> (String, Vec<&'static str>) {
+    let ev = evaluate_path(path);
+    let errors: Vec<&str> = ev
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| d.code.id)
+        .collect();
+    assert!(
+        errors.is_empty(),
+        "{}: evaluation errors {errors:?}",
+        path.display()
+    );
+    let drawing = ev
+        .drawing
+        .as_ref()
+        .expect("a clean evaluation has a drawing");
+    let opts = CompileOptions {
+        period: DEFAULT_PERIOD,
+        source: path.display().to_string(),
+    };
+    let (_, mut diags) = compile(drawing, &opts);
+    let mut all = ev.diagnostics.clone();
+    all.append(&mut diags);
+    let text = render_all(&all, &ev.sources, RenderOptions { color: false });
+    (text, all.iter().map(|d| d.code.id).collect())
+}
+
+#[test]
+fn every_case_matches_its_snapshot() {
+    let cases = cases();
+    assert!(cases.len() >= 10, "only {} compile ui cases", cases.len());
+    let mut clean = Vec::new();
+    for path in &cases {
+        let (text, codes) = render(path);
+        if !codes.iter().any(|c| compile_stage(c)) {
+            clean.push(path.display().to_string());
+            continue;
+        }
+        let name = path.file_stem().expect("a stem").to_string_lossy();
+        insta::with_settings!({
+            snapshot_path => "compile_ui/snapshots",
+            prepend_module_to_snapshot => false,
+            input_file => path,
+            omit_expression => true,
+        }, {
+            insta::assert_snapshot!(name.into_owned(), text);
+        });
+    }
+    assert!(clean.is_empty(), "these cases compiled clean: {clean:?}");
+}
+
+#[test]
+fn every_compile_code_has_a_case_or_a_guard_test() {
+    let mut seen = BTreeSet::new();
+    for path in cases() {
+        seen.extend(render(&path).1);
+    }
+    let internal: Vec<&str> = IssueKind::ALL
+        .iter()
+        .filter(|&&k| checks::is_internal(k))
+        .map(|&k| checks::code(k).id)
+        .collect();
+    let missing: Vec<&str> = ALL
+        .iter()
+        .map(|c| c.id)
+        .filter(|id| compile_stage(id) && !seen.contains(id))
+        .filter(|id| !internal.contains(id) && !NOT_FROM_SOURCE.contains(id))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "codes without a compile ui case: {missing:?}"
+    );
+    // An internal guard that a program can trigger is no internal guard.
+    let reached: Vec<&&str> = internal.iter().filter(|id| seen.contains(**id)).collect();
+    assert!(
+        reached.is_empty(),
+        "internal guards reached from source: {reached:?}"
+    );
+}
+
+/// The internal guards, reached by corrupting a compiled trajectory (no program can):
+/// each renders with its own code at the responsible cut and says it is internal.
+#[test]
+fn internal_guards_render_with_their_codes() {
+    use carvec::motion::{check, Thresholds};
+    use nalgebra::{Quaternion, UnitQuaternion};
+    let path = Path::new("tests/compile_ui/guards/two_cuts.carve");
+    let ev = evaluate_path(path);
+    let drawing = ev.drawing.as_ref().expect("the guard program evaluates");
+    let opts = CompileOptions {
+        period: DEFAULT_PERIOD,
+        source: path.display().to_string(),
+    };
+    let (compiled, diags) = compile(drawing, &opts);
+    assert!(diags.is_empty(), "{diags:?}");
+    let mut traj = compiled.expect("the guard program compiles").trajectory;
+    let s = &mut traj.samples;
+    let cut_sample = |cut: usize| {
+        s.iter()
+            .position(|x| x.kind == SegmentKind::Cut && x.cut == Some(cut))
+            .expect("the cut has samples")
+    };
+    let (a, b) = (cut_sample(0), cut_sample(1));
+    s[a + 5].pose.position.y = f64::NAN;
+    let q = s[a + 40].pose.orientation.into_inner();
+    s[a + 40].pose.orientation = UnitQuaternion::new_unchecked(q * 1.01);
+    for x in &mut s[b + 10..] {
+        let q = x.pose.orientation.into_inner();
+        x.pose.orientation = UnitQuaternion::new_unchecked(Quaternion::from(-q.coords));
+    }
+    s[b + 30].t += 0.004;
+    let last = s.len() - 1;
+    s[last].pose.position.x += 0.001;
+    let th = Thresholds::from_settings(&drawing.settings);
+    let diags = checks::diagnostics(check(&traj, &th), drawing);
+    let codes: BTreeSet<&str> = diags.iter().map(|d| d.code.id).collect();
+    let guards: BTreeSet<&str> = IssueKind::ALL
+        .iter()
+        .filter(|&&k| checks::is_internal(k))
+        .map(|&k| checks::code(k).id)
+        .collect();
+    assert!(
+        guards.is_subset(&codes),
+        "{codes:?} misses guards of {guards:?}"
+    );
+    let text = render_all(&diags, &ev.sources, RenderOptions { color: false });
+    insta::with_settings!({
+        snapshot_path => "compile_ui/snapshots",
+        prepend_module_to_snapshot => false,
+        omit_expression => true,
+    }, {
+        insta::assert_snapshot!("internal_guards", text);
+    });
+}
