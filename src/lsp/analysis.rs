@@ -4,14 +4,16 @@
 //! ([`crate::eval::evaluate_file`], which parses and keeps the AST of every loaded
 //! file), then, when the drawing has no errors, the compile's first two stages
 //! ([`resolve_library`] and [`adapt_all`]: recognised skill, posterior, adapted path of
-//! every cut, W0701/E0701/E0702). The motion check of a full compile is not run here
+//! every cut, W0701/E0701/E0702; [`analyze_cached`] reuses unchanged cuts through an
+//! [`AdaptCache`]). The motion check of a full compile is not run here
 //! (it is too slow per keystroke); the server runs it separately, see
 //! [`super::diagnostics`]. The result is immutable and `Send`: the server computes it on
 //! a worker thread and the editor features (`super::features`) read it.
 
 use super::position::LineIndex;
 use crate::compile::adapt::AdaptedCut;
-use crate::compile::program::{adapt_all, resolve_library, ModelChoice};
+use super::cache::AdaptCache;
+use crate::compile::program::{resolve_library, ModelChoice};
 use crate::diag::Diagnostic;
 use crate::drawing::Drawing;
 use crate::eval::{evaluate_file, EvalLimits, Evaluated};
@@ -55,6 +57,12 @@ pub struct Analysis {
 
 /// Analyses `text`, the contents of the document at `path` (if it has one).
 pub fn analyze(text: &str, path: Option<&Path>) -> Analysis {
+    analyze_cached(text, path, &mut AdaptCache::default())
+}
+
+/// Like [`analyze`], reusing from `cache` the adaptation of cuts that an edit did not
+/// change (the server keeps one cache per document); the result is the same.
+pub fn analyze_cached(text: &str, path: Option<&Path>, cache: &mut AdaptCache) -> Analysis {
     let (name, dir) = match path {
         Some(p) => (
             p.display().to_string(),
@@ -67,7 +75,10 @@ pub fn analyze(text: &str, path: Option<&Path>) -> Analysis {
     };
     let source = SourceFile::new(name, path.map(Path::to_path_buf), text);
     let evaluated = evaluate_file(source, dir, EvalLimits::default());
-    let compile = evaluated.drawing.as_ref().map(compile_facts);
+    let compile = evaluated
+        .drawing
+        .as_ref()
+        .map(|d| compile_facts(d, cache));
     Analysis {
         text: text.to_string(),
         path: path.map(Path::to_path_buf),
@@ -78,10 +89,10 @@ pub fn analyze(text: &str, path: Option<&Path>) -> Analysis {
     }
 }
 
-fn compile_facts(drawing: &Drawing) -> CompileFacts {
+fn compile_facts(drawing: &Drawing, cache: &mut AdaptCache) -> CompileFacts {
     match resolve_library(drawing) {
         Ok((choice, library)) => {
-            let (cuts, diagnostics) = adapt_all(drawing, choice.model());
+            let (cuts, diagnostics) = cache.adapt_all(drawing, choice.model());
             CompileFacts {
                 model: Some(choice),
                 library,
@@ -181,11 +192,11 @@ impl Analysis {
 mod tests {
     use super::*;
 
-    fn is_send<T: Send>() {}
+    fn is_send_sync<T: Send + Sync>() {}
 
     #[test]
-    fn analysis_is_send() {
-        is_send::<Analysis>();
+    fn analysis_is_send_and_sync() {
+        is_send_sync::<Analysis>();
     }
 
     #[test]

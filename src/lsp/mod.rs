@@ -3,13 +3,16 @@
 //! Split in two so the engine is tested without JSON-RPC:
 //!
 //! - the engine: [`analysis`] (one document version analysed by the compiler's own
-//!   stages), [`position`] (byte offsets <-> UTF-16 positions), [`diagnostics`]
-//!   (carvec diagnostics as LSP diagnostics);
+//!   stages, with [`cache`] reusing the cuts an edit did not change), [`position`] (byte offsets <-> UTF-16 positions), [`diagnostics`]
+//!   (carvec diagnostics as LSP diagnostics), [`uri`] (`file://` URIs and paths);
 //! - the protocol layer: [`server`] (lsp-server over stdio, document store, a worker
 //!   thread where the latest version wins).
 
 pub mod analysis;
+pub mod cache;
+pub mod diagnostics;
 pub mod position;
+pub mod uri;
 
-pub use analysis::{analyze, Analysis};
+pub use analysis::{analyze, analyze_cached, Analysis};
 pub use position::LineIndex;
