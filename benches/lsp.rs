@@ -58,7 +58,11 @@ fn bench(c: &mut Criterion) {
         })
     });
     group.bench_function("front_end_only", |b| {
-        b.iter(|| carvec::eval::evaluate_source("big.carve", black_box(BIG), None).diagnostics.len())
+        b.iter(|| {
+            carvec::eval::evaluate_source("big.carve", black_box(BIG), None)
+                .diagnostics
+                .len()
+        })
     });
     let a = analyze(BIG, None);
     let drawing = a.drawing().expect("big.carve has no errors").clone();

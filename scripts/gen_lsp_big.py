@@ -53,8 +53,8 @@ def cell(k: int) -> list[str]:
     if kind == 0:
         lines += [
             f"let x{k} = {x}mm",
-            f"cut line from (x{k}, {y}) to (x{k} + {30 + k % 30}mm, {y})",
-            f"cut line from (x{k}, {y + 8}) to (x{k} + {32 + k % 25}mm, {y + 8}) with tool_tilt=3deg",
+            f"cut line from (x{k}, {y}) to (x{k} + {30 + k % 6}mm, {y})",
+            f"cut line from (x{k}, {y + 8}) to (x{k} + {52 + k % 10}mm, {y + 8}) with tool_tilt=3deg",
         ]
     elif kind == 1:
         lines += [
@@ -65,7 +65,7 @@ def cell(k: int) -> list[str]:
     elif kind == 2:
         lines += [
             f"for j in 0..3 {{",
-            f"  cut line from ({x}, {y} + j * 7) to ({x + 40}, {y} + j * 7) with plane_offset=-5.5",
+            f"  cut line from ({x}, {y} + j * 7) to ({x + 50}, {y} + j * 7) with plane_offset=-5.5",
             "}",
         ]
     elif kind == 3:
@@ -78,7 +78,7 @@ def cell(k: int) -> list[str]:
         lines += [
             f"rotate {k % 90}deg about ({x}, {y}) {{",
             f"  translate ({x}, {y}) {{",
-            f"    fan(n=3, step={15 + k % 10}deg, length={30 + k % 20}mm)",
+            f"    fan(n=3, step={15 + k % 10}deg, length={46 + k % 8}mm)",
             "  }",
             "}",
         ]

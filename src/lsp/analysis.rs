@@ -10,9 +10,9 @@
 //! [`super::diagnostics`]. The result is immutable and `Send`: the server computes it on
 //! a worker thread and the editor features (`super::features`) read it.
 
+use super::cache::AdaptCache;
 use super::position::LineIndex;
 use crate::compile::adapt::AdaptedCut;
-use super::cache::AdaptCache;
 use crate::compile::program::{resolve_library, ModelChoice};
 use crate::diag::Diagnostic;
 use crate::drawing::Drawing;
@@ -75,10 +75,7 @@ pub fn analyze_cached(text: &str, path: Option<&Path>, cache: &mut AdaptCache) -
     };
     let source = SourceFile::new(name, path.map(Path::to_path_buf), text);
     let evaluated = evaluate_file(source, dir, EvalLimits::default());
-    let compile = evaluated
-        .drawing
-        .as_ref()
-        .map(|d| compile_facts(d, cache));
+    let compile = evaluated.drawing.as_ref().map(|d| compile_facts(d, cache));
     Analysis {
         text: text.to_string(),
         path: path.map(Path::to_path_buf),

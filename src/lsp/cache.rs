@@ -101,6 +101,7 @@ impl AdaptCache {
             };
             if let Some(mut a) = entry.adapted {
                 a.index = index;
+                a.path.index = index;
                 cuts.push(a);
             }
             for mut d in entry.diagnostics {

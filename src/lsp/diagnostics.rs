@@ -64,10 +64,11 @@ struct Converter<'a> {
 impl Converter<'_> {
     fn convert(&mut self, d: &Diagnostic) -> lsp_types::Diagnostic {
         let mut lines = vec![d.message.clone()];
-        if !d.primary_label.is_empty() {
+        if !d.primary_label.is_empty() && d.primary_label != "here" {
             lines.push(d.primary_label.clone());
         }
         let mut related = Vec::new();
+        let mut anchor = None;
         let range = if d.span.file == self.analysis.file {
             self.doc_range(d.span)
         } else {
@@ -83,9 +84,14 @@ impl Converter<'_> {
                 }),
                 Place::Named(at) => lines.push(format!("in {at}")),
             }
-            self.anchor(d)
+            let (span, label) = self.anchor(d);
+            anchor = label;
+            self.doc_range(span)
         };
-        for label in &d.labels {
+        for (i, label) in d.labels.iter().enumerate() {
+            if anchor == Some(i) {
+                continue;
+            }
             match self.place(label.span) {
                 Place::At(location) => related.push(DiagnosticRelatedInformation {
                     location,
@@ -117,17 +123,19 @@ impl Converter<'_> {
         self.analysis.line_index.range(span.range())
     }
 
-    /// The document range standing for a diagnostic located in another file.
-    fn anchor(&self, d: &Diagnostic) -> Range {
+    /// The document span standing for a diagnostic located in another file, and the
+    /// index of the label it is taken from (that label is not repeated as related
+    /// information).
+    fn anchor(&self, d: &Diagnostic) -> (Span, Option<usize>) {
         let doc = self.analysis.file;
-        let span = d
-            .labels
-            .iter()
-            .map(|l| l.span)
-            .find(|s| s.file == doc)
-            .or_else(|| self.analysis.use_site(d.span.file))
+        if let Some(i) = d.labels.iter().position(|l| l.span.file == doc) {
+            return (d.labels[i].span, Some(i));
+        }
+        let span = self
+            .analysis
+            .use_site(d.span.file)
             .unwrap_or_else(|| Span::new(doc, 0..0));
-        self.doc_range(span)
+        (span, None)
     }
 
     fn place(&mut self, span: Span) -> Place {
