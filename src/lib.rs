@@ -23,6 +23,7 @@ pub mod library;
 pub mod lsp;
 pub mod mixture;
 pub mod motion;
+pub mod preview;
 pub mod promp;
 pub mod robot;
 pub mod skills;

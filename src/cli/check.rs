@@ -5,7 +5,9 @@
 //! the program has no errors (warnings are fine), 1 when it has, 2 when the file
 //! cannot be read.
 
+use crate::compile::program::{resolve_library, ModelChoice};
 use crate::diag::{json, render, Diagnostic};
+use crate::drawing::Drawing;
 use crate::eval::{evaluate_path, Evaluated};
 use crate::span::SourceMap;
 use clap::{Args, ValueEnum};
@@ -46,6 +48,42 @@ pub fn load(file: &Path) -> Result<Evaluated, ExitCode> {
         return Err(ExitCode::from(2));
     }
     Ok(evaluate_path(file))
+}
+
+/// A program that evaluated, with the skill library it names.
+pub struct WithLibrary {
+    /// Diagnostics and sources (the drawing is taken out).
+    pub ev: Evaluated,
+    /// The drawing.
+    pub drawing: Drawing,
+    /// The skill model.
+    pub library: ModelChoice<'static>,
+    /// The library's display name.
+    pub library_name: String,
+}
+
+/// Evaluates `file` and loads its skill library. On front-end errors or a library that
+/// does not load, prints the diagnostics (human form) and returns exit code 1; when
+/// the file cannot be read, 2.
+pub fn load_with_library(file: &Path) -> Result<WithLibrary, ExitCode> {
+    let mut ev = load(file)?;
+    let Some(drawing) = ev.drawing.take() else {
+        print_diagnostics(&ev, MessageFormat::Human);
+        return Err(ExitCode::from(1));
+    };
+    match resolve_library(&drawing) {
+        Ok((library, library_name)) => Ok(WithLibrary {
+            ev,
+            drawing,
+            library,
+            library_name,
+        }),
+        Err(d) => {
+            ev.diagnostics.push(*d);
+            print_diagnostics(&ev, MessageFormat::Human);
+            Err(ExitCode::from(1))
+        }
+    }
 }
 
 /// Prints the diagnostics of `ev` in `format`.

@@ -9,10 +9,12 @@
 //! Diagnostics go to stderr as in `carvec check`; exit code 0 when the program has no
 //! errors, 1 when it has, 2 when the file cannot be read.
 
-use super::check::{load, print_diagnostic_list, print_stdout, MessageFormat};
+use super::check::{
+    load_with_library, print_diagnostic_list, print_stdout, MessageFormat, WithLibrary,
+};
 use super::table::{render, stdout_colour, Style};
 use crate::compile::explain::{explain, Explanation};
-use crate::compile::program::{adapt_all, resolve_library};
+use crate::compile::program::adapt_all;
 use crate::diag::Diagnostic;
 use clap::Args;
 use std::fmt::Write as _;
@@ -32,21 +34,14 @@ pub struct ExplainArgs {
 
 /// Runs `carvec explain`.
 pub fn run(args: ExplainArgs) -> ExitCode {
-    let mut ev = match load(&args.file) {
-        Ok(ev) => ev,
+    let WithLibrary {
+        mut ev,
+        drawing,
+        library: choice,
+        library_name: library,
+    } = match load_with_library(&args.file) {
+        Ok(w) => w,
         Err(code) => return code,
-    };
-    let Some(drawing) = ev.drawing.take() else {
-        print_diagnostic_list(&ev.diagnostics, &ev.sources, MessageFormat::Human);
-        return ExitCode::from(1);
-    };
-    let (choice, library) = match resolve_library(&drawing) {
-        Ok(c) => c,
-        Err(d) => {
-            ev.diagnostics.push(*d);
-            print_diagnostic_list(&ev.diagnostics, &ev.sources, MessageFormat::Human);
-            return ExitCode::from(1);
-        }
     };
     let model = choice.model();
     let (cuts, diags) = adapt_all(&drawing, model);

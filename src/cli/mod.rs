@@ -14,6 +14,7 @@ pub mod demos;
 pub mod explain;
 pub mod learn;
 pub mod output;
+pub mod preview;
 pub mod skills;
 pub mod table;
 
@@ -63,6 +64,10 @@ pub enum Command {
     /// Learn a skill library from a folder of demonstrations.
     /// Example: `carvec learn demos/ -o oak.json`
     Learn(Box<learn::LearnArgs>),
+    /// Draw what a program will carve as an SVG: top view to scale, depth and tool
+    /// angle along each cut; failing cuts marked red.
+    /// Example: `carvec preview rope.carve -o rope.svg`
+    Preview(preview::PreviewArgs),
     /// Show or plot a skill library.
     /// Example: `carvec skills plot default -o skills.svg`
     Skills(skills::SkillsArgs),
@@ -79,6 +84,7 @@ pub fn main() -> ExitCode {
         Some(Command::Demos(args)) => demos::run(args),
         Some(Command::Explain(args)) => explain::run(args),
         Some(Command::Learn(args)) => learn::run(&args),
+        Some(Command::Preview(args)) => preview::run(args),
         Some(Command::Skills(args)) => skills::run(&args),
     }
 }

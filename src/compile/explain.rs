@@ -244,6 +244,13 @@ pub fn explain(
     }
 }
 
+/// True when the adapted cut is out of distribution: its recognised skill's
+/// log-likelihood is below that skill's [`ood_threshold`] (the W0701 warning).
+pub fn is_out_of_distribution(model: &SkillModel, a: &AdaptedCut) -> bool {
+    let rec = &a.recognition;
+    rec.best_score().log_likelihood < ood_threshold(model, rec.best)
+}
+
 /// Where cut `i` of `drawing` was written.
 pub fn source_ref(drawing: &Drawing, sources: &SourceMap, i: usize) -> SourceRef {
     let span = drawing.cuts[i].span;
@@ -293,7 +300,7 @@ fn cut_facts(
         posterior: rec.scores[a.component].posterior,
         runner_up,
         log_likelihood: rec.scores[a.component].log_likelihood,
-        out_of_distribution: rec.best_score().log_likelihood < ood_threshold(model, rec.best),
+        out_of_distribution: is_out_of_distribution(model, a),
         scores,
         length: a.length,
         depth: a.depth,

@@ -7,6 +7,7 @@
 //! study's half-angle quaternion logarithm).
 
 use super::SkillModel;
+use crate::preview::svg::xml;
 use std::fmt::Write as _;
 
 const PANEL_W: f64 = 190.0;
@@ -156,10 +157,4 @@ pub fn plot_svg(model: &SkillModel) -> String {
     }
     s.push_str("</svg>\n");
     s
-}
-
-fn xml(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }

@@ -1,0 +1,176 @@
+//! `carvec preview FILE -o out.svg`: a picture of what the program will carve.
+//!
+//! Compiles the program; when the compile succeeds the picture shows its cuts and its
+//! travel. When it fails on a check, the per-cut stage and the motion are run again
+//! without stopping, so the picture still shows every adapted cut and the travel, with
+//! the failing cuts marked red (a maker previews to see what is wrong). Nothing is
+//! written when the program does not evaluate (front-end errors) or names a library
+//! that does not load. The SVG is written atomically. Exit code 0 when the program
+//! compiles, 1 when it has errors (the preview is still written when there is something
+//! to show), 2 on usage or I/O errors.
+
+use super::check::{load_with_library, print_diagnostic_list, MessageFormat, WithLibrary};
+use super::output::write_atomic;
+use crate::compile::adapt::AdaptedCut;
+use crate::compile::explain::is_out_of_distribution;
+use crate::compile::program::{adapt_all, compile, CompileOptions, DEFAULT_PERIOD};
+use crate::diag::Diagnostic;
+use crate::drawing::Drawing;
+use crate::motion::{self, MotionConfig, Thresholds, Trajectory};
+use crate::preview::{render_svg, Preview};
+use crate::skills::SkillModel;
+use clap::Args;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `carvec preview`.
+#[derive(Debug, Args)]
+pub struct PreviewArgs {
+    /// The `.carve` program to preview.
+    pub file: PathBuf,
+    /// The SVG file to write.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+/// What the failed compile leaves to show: adapted cuts, travel if motion builds, and
+/// what fails where.
+struct Salvage {
+    cuts: Vec<AdaptedCut>,
+    trajectory: Option<Trajectory>,
+    problems: BTreeMap<usize, Vec<String>>,
+    note: Option<String>,
+}
+
+fn salvage(drawing: &Drawing, model: &SkillModel) -> Salvage {
+    let (cuts, _) = adapt_all(drawing, model);
+    let mut problems: BTreeMap<usize, Vec<String>> = BTreeMap::new();
+    for i in 0..drawing.cuts.len() {
+        if cuts.binary_search_by_key(&i, |a| a.index).is_err() {
+            problems.entry(i).or_default().push("not adapted".into());
+        }
+    }
+    if !problems.is_empty() || cuts.is_empty() {
+        let note = (!cuts.is_empty())
+            .then(|| "some cuts could not be adapted: no travel shown".to_string());
+        return Salvage {
+            cuts,
+            trajectory: None,
+            problems,
+            note,
+        };
+    }
+    let config = MotionConfig::from_settings(&drawing.settings, DEFAULT_PERIOD);
+    let paths: Vec<_> = cuts.iter().map(|c| c.path.clone()).collect();
+    let trajectory = match motion::build(&paths, &config) {
+        Ok(t) => t,
+        Err(e) => {
+            return Salvage {
+                cuts,
+                trajectory: None,
+                problems,
+                note: Some(format!("the motion could not be built: {e}")),
+            }
+        }
+    };
+    let last = drawing.cuts.len() - 1;
+    for issue in motion::check(&trajectory, &Thresholds::from_settings(&drawing.settings)) {
+        let cut = issue.location.responsible_cut().unwrap_or(last);
+        let list = problems.entry(cut).or_default();
+        let name = issue.kind.name().to_string();
+        if !list.contains(&name) {
+            list.push(name);
+        }
+    }
+    Salvage {
+        cuts,
+        trajectory: Some(trajectory),
+        problems,
+        note: None,
+    }
+}
+
+/// Runs `carvec preview`.
+pub fn run(args: PreviewArgs) -> ExitCode {
+    // Nothing to draw on front-end errors or without a library: nothing is written.
+    let WithLibrary {
+        mut ev,
+        drawing,
+        library: choice,
+        ..
+    } = match load_with_library(&args.file) {
+        Ok(w) => w,
+        Err(code) => {
+            if code == ExitCode::from(1) {
+                eprintln!("error: nothing previewed: the program has errors");
+            }
+            return code;
+        }
+    };
+    let model = choice.model();
+    let opts = CompileOptions {
+        period: DEFAULT_PERIOD,
+        source: args.file.display().to_string(),
+    };
+    let (compiled, diags) = compile(&drawing, &opts);
+    ev.diagnostics.extend(diags);
+    print_diagnostic_list(&ev.diagnostics, &ev.sources, MessageFormat::Human);
+    let ok = !ev.diagnostics.iter().any(Diagnostic::is_error);
+    let s = match compiled {
+        Some(c) => Salvage {
+            cuts: c.cuts,
+            trajectory: Some(c.trajectory),
+            problems: BTreeMap::new(),
+            note: None,
+        },
+        None => salvage(&drawing, model),
+    };
+    let title = format!(
+        "{}: {} cut{}{}",
+        args.file.display(),
+        drawing.cuts.len(),
+        if drawing.cuts.len() == 1 { "" } else { "s" },
+        if s.problems.is_empty() {
+            String::new()
+        } else {
+            format!(", {} failing (red)", s.problems.len())
+        }
+    );
+    let preview = Preview {
+        title,
+        drawing: &drawing,
+        model,
+        cuts: &s.cuts,
+        trajectory: s.trajectory.as_ref(),
+        problems: s.problems.clone(),
+        out_of_distribution: s
+            .cuts
+            .iter()
+            .filter(|a| is_out_of_distribution(model, a))
+            .map(|a| a.index)
+            .collect(),
+        note: s.note.clone(),
+    };
+    let svg = render_svg(&preview);
+    if let Err(e) = write_atomic(&args.output, svg.as_bytes()) {
+        eprintln!("error: cannot write `{}`: {e}", args.output.display());
+        return ExitCode::from(2);
+    }
+    eprintln!(
+        "{}: preview of {} cuts{} -> {}",
+        args.file.display(),
+        drawing.cuts.len(),
+        if s.problems.is_empty() {
+            String::new()
+        } else {
+            format!(", {} marked failing", s.problems.len())
+        },
+        args.output.display()
+    );
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}

@@ -1,0 +1,163 @@
+//! `carvec preview`: the SVG parses, has one cut path per cut, the cut numbers and one
+//! travel per gap; failing cuts are marked; bad input writes nothing.
+
+use std::path::Path;
+use std::process::Command;
+
+fn carvec(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_carvec"))
+        .args(args)
+        .output()
+        .expect("carvec runs");
+    (
+        out.status.code().expect("an exit code"),
+        String::from_utf8(out.stderr).expect("utf-8 stderr"),
+    )
+}
+
+fn preview(file: &str, out: &Path) -> (i32, String) {
+    carvec(&["preview", file, "-o", out.to_str().unwrap()])
+}
+
+/// Elements whose `class` attribute contains the word `class`.
+fn with_class<'a>(doc: &'a roxmltree::Document, class: &str) -> Vec<roxmltree::Node<'a, 'a>> {
+    doc.descendants()
+        .filter(|n| {
+            n.attribute("class")
+                .is_some_and(|c| c.split(' ').any(|w| w == class))
+        })
+        .collect()
+}
+
+fn data_cut(n: &roxmltree::Node) -> usize {
+    n.attribute("data-cut").unwrap().parse().unwrap()
+}
+
+#[test]
+fn rope_preview_has_every_cut_number_and_travel() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rope.svg");
+    let (code, err) = preview("examples/rope.carve", &out);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("the SVG is XML");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    let cuts = with_class(&doc, "cut");
+    let indices: Vec<usize> = cuts.iter().map(data_cut).collect();
+    assert_eq!(
+        indices,
+        (0..24).collect::<Vec<_>>(),
+        "one cut group per cut"
+    );
+    for c in &cuts {
+        assert!(
+            c.children().any(|n| n.attribute("class") == Some("depth")),
+            "cut {} has a path in the wood",
+            data_cut(c)
+        );
+    }
+    let numbers: Vec<String> = with_class(&doc, "cut-number")
+        .iter()
+        .map(|n| n.text().unwrap().to_string())
+        .collect();
+    assert_eq!(numbers, (0..24).map(|i| i.to_string()).collect::<Vec<_>>());
+    let travel: Vec<(String, String)> = with_class(&doc, "travel")
+        .iter()
+        .map(|n| {
+            (
+                n.attribute("data-from").unwrap().to_string(),
+                n.attribute("data-to").unwrap().to_string(),
+            )
+        })
+        .collect();
+    let gaps: Vec<(String, String)> = (0..23)
+        .map(|i| (i.to_string(), (i + 1).to_string()))
+        .collect();
+    assert_eq!(travel, gaps, "one travel per gap between consecutive cuts");
+    assert_eq!(with_class(&doc, "home").len(), 2, "from and back to home");
+    assert!(with_class(&doc, "failing").is_empty());
+    assert_eq!(with_class(&doc, "board").len(), 1);
+    // Deterministic bytes.
+    let again = dir.path().join("again.svg");
+    assert_eq!(preview("examples/rope.carve", &again).0, 0);
+    assert_eq!(std::fs::read(&again).unwrap(), text.as_bytes());
+}
+
+#[test]
+fn failing_cuts_are_previewed_and_marked() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("deep.svg");
+    let (code, err) = preview("tests/fixtures/preview/too_deep.carve", &out);
+    assert_eq!(code, 1, "the program has errors: {err}");
+    assert!(err.contains("too_deep"), "{err}");
+    let text = std::fs::read_to_string(&out).expect("the preview is still written");
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    assert_eq!(with_class(&doc, "cut").len(), 24);
+    let failing: Vec<usize> = with_class(&doc, "failing")
+        .iter()
+        .filter(|n| n.tag_name().name() == "g")
+        .map(data_cut)
+        .collect();
+    assert_eq!(failing, [0, 1, 16, 17], "the deep end strands");
+    let labels: Vec<String> = with_class(&doc, "cut-number")
+        .iter()
+        .filter(|n| failing.contains(&data_cut(n)))
+        .map(|n| n.text().unwrap().to_string())
+        .collect();
+    assert!(
+        labels.iter().all(|l| l.ends_with(": too_deep")),
+        "{labels:?}"
+    );
+    // The travel is still shown: it comes from the motion built without stopping.
+    assert_eq!(with_class(&doc, "travel").len(), 23);
+}
+
+#[test]
+fn a_cut_that_does_not_adapt_is_marked() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("unknown.carve");
+    std::fs::write(
+        &file,
+        "units mm\ncut line from (0, 0) to (26, 0)\ncut line from (0, 10) to (26, 10) with skill=nope\n",
+    )
+    .unwrap();
+    let out = dir.path().join("unknown.svg");
+    let (code, err) = preview(file.to_str().unwrap(), &out);
+    assert_eq!(code, 1);
+    assert!(err.contains("E0701"), "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let failing: Vec<usize> = with_class(&doc, "failing")
+        .iter()
+        .filter(|n| n.tag_name().name() == "g")
+        .map(data_cut)
+        .collect();
+    assert_eq!(failing, [1]);
+    assert!(text.contains("1: not adapted"));
+}
+
+#[test]
+fn bad_input_writes_nothing_and_keeps_an_existing_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.svg");
+    let (code, err) = preview("tests/ui/eval_dimension_mismatch.carve", &out);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("E0204"), "{err}");
+    assert!(!out.exists(), "nothing written on front-end errors");
+    std::fs::write(&out, "old").unwrap();
+    let (code, _) = preview("tests/ui/eval_dimension_mismatch.carve", &out);
+    assert_eq!(code, 1);
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old");
+    let (code, err) = preview("tests/ui/no_such_file.carve", &out);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "no stray files"
+    );
+    let missing = dir.path().join("no/such/dir/out.svg");
+    let (code, err) = preview("examples/rope.carve", &missing);
+    assert_eq!(code, 2, "I/O error: {err}");
+    assert!(err.contains("cannot write"), "{err}");
+}
