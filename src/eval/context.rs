@@ -101,6 +101,8 @@ pub struct Ctx {
     pub loading: Vec<(FileId, Option<Span>)>,
     /// Every file loaded by a `use`, with the span of the `use` path that first loaded it.
     pub used_at: Vec<(FileId, Span)>,
+    /// The binding log, when the caller asked for one (the language server).
+    pub record: Option<super::record::Bindings>,
 }
 
 impl Ctx {
@@ -127,6 +129,7 @@ impl Ctx {
             programs: Vec::new(),
             loading: Vec::new(),
             used_at: Vec::new(),
+            record: None,
         }
     }
 

@@ -23,6 +23,7 @@ mod include;
 pub mod limits;
 mod lint;
 mod pattern;
+pub mod record;
 mod scope;
 pub mod settings;
 mod stmt;
@@ -30,6 +31,7 @@ mod transform;
 pub mod value;
 
 pub use builtins::BUILTINS;
+pub use expr::CONSTANTS;
 pub use limits::EvalLimits;
 
 use crate::diag::{codes, has_errors, Diagnostic, Severity};
@@ -55,6 +57,8 @@ pub struct Evaluated {
     /// Every file loaded by a `use`, with the span of the `use` path that first loaded
     /// it (to point at the `use` for a problem inside that file).
     pub used_at: Vec<(FileId, Span)>,
+    /// The values every name was bound to, when asked for ([`evaluate_file_recorded`]).
+    pub bindings: Option<record::Bindings>,
 }
 
 impl Evaluated {
@@ -101,6 +105,7 @@ fn unreadable(name: String, why: String) -> Evaluated {
         diagnostics: vec![d],
         programs: Vec::new(),
         used_at: Vec::new(),
+        bindings: None,
     }
 }
 
@@ -116,9 +121,29 @@ pub fn evaluate_source(name: &str, text: &str, base_dir: Option<&Path>) -> Evalu
 
 /// Evaluates a loaded file with explicit limits.
 pub fn evaluate_file(file: SourceFile, base_dir: PathBuf, limits: EvalLimits) -> Evaluated {
+    run(file, base_dir, limits, None)
+}
+
+/// Like [`evaluate_file`], and also logs the values every name is bound to
+/// ([`Evaluated::bindings`]), for the language server's hovers.
+pub fn evaluate_file_recorded(
+    file: SourceFile,
+    base_dir: PathBuf,
+    limits: EvalLimits,
+) -> Evaluated {
+    run(file, base_dir, limits, Some(record::Bindings::default()))
+}
+
+fn run(
+    file: SourceFile,
+    base_dir: PathBuf,
+    limits: EvalLimits,
+    record: Option<record::Bindings>,
+) -> Evaluated {
     let mut sources = SourceMap::new();
     let main = sources.add(file);
     let mut ctx = Ctx::new(sources, main, base_dir, limits);
+    ctx.record = record;
     ctx.loading.push((main, None));
     if let Ok(program) = ctx.load(main, true) {
         ctx.file = main;
@@ -130,6 +155,10 @@ pub fn evaluate_file(file: SourceFile, base_dir: PathBuf, limits: EvalLimits) ->
         warn_unused(&mut ctx);
     }
     let drawing = (!has_errors(&ctx.diags)).then_some(Drawing { settings, cuts });
+    let mut bindings = ctx.record.take();
+    if let Some(b) = bindings.as_mut() {
+        b.units = ctx.units;
+    }
     let mut diagnostics = ctx.diags;
     // Stable order: by file, then position; errors before warnings at one place.
     diagnostics.sort_by_key(|d| {
@@ -150,6 +179,7 @@ pub fn evaluate_file(file: SourceFile, base_dir: PathBuf, limits: EvalLimits) ->
         diagnostics,
         programs,
         used_at: ctx.used_at,
+        bindings,
     }
 }
 

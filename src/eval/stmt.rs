@@ -129,6 +129,9 @@ impl Ctx {
 
     /// Binds `name` in the innermost scope (the file's globals at top level).
     pub fn bind(&mut self, name: &Spanned<String>, value: Option<Value>) {
+        if let Some(log) = self.record.as_mut() {
+            log.note(name.span, value.as_ref());
+        }
         let b = Binding {
             name: name.node.clone(),
             value,

@@ -4,13 +4,16 @@
 //!
 //! - the engine: [`analysis`] (one document version analysed by the compiler's own
 //!   stages, with [`cache`] reusing the cuts an edit did not change), [`position`] (byte offsets <-> UTF-16 positions), [`diagnostics`]
-//!   (carvec diagnostics as LSP diagnostics), [`uri`] (`file://` URIs and paths);
+//!   (carvec diagnostics as LSP diagnostics), [`uri`] (`file://` URIs and paths),
+//!   [`features`] (hover, go to definition, document symbols, completion, semantic
+//!   tokens: pure functions of an analysis and a byte offset);
 //! - the protocol layer: [`server`] (lsp-server over stdio, document store, a worker
 //!   thread where the latest version wins).
 
 pub mod analysis;
 pub mod cache;
 pub mod diagnostics;
+pub mod features;
 pub mod position;
 pub mod uri;
 

@@ -1,0 +1,103 @@
+//! Editor features over one analysed document: pure functions, tested directly.
+//!
+//! Each feature is a function of a [`Doc`] (the text, its AST, its evaluation and the
+//! compile's per-cut facts) and a byte offset, returning small types of its own with
+//! byte ranges; the server turns those into protocol values (UTF-16 positions). Every
+//! feature answers for any offset of any text, half-typed or not, and never panics:
+//! an offset past the end or inside a character is clamped.
+//!
+//! - [`index`]: what every name means (definitions, uses, settings), shared by all;
+//! - [`hover`], [`definition`], [`symbols`], [`completion`], [`semantic`];
+//! - [`docs`]: one-line docs from the language manual; [`patterns`]: the patterns a
+//!   file can call; [`facts`]: the compile's facts per cut.
+
+pub mod completion;
+pub mod completion_context;
+pub mod cut_summary;
+pub mod definition;
+pub mod docs;
+pub mod facts;
+pub mod hover;
+pub mod index;
+pub mod patterns;
+pub mod semantic;
+pub mod skills;
+pub mod symbols;
+
+use crate::eval::Evaluated;
+use crate::span::FileId;
+use crate::syntax::ast::Program;
+use facts::CutFacts;
+use index::Index;
+use std::path::Path;
+
+/// One analysed document, as the features see it.
+pub struct Doc<'a> {
+    /// The document's text.
+    pub text: &'a str,
+    /// Its path on disk, if it has one (relative `use` paths start from its folder).
+    pub path: Option<&'a Path>,
+    /// The id of the document in `evaluated.sources` and in its AST's spans.
+    pub file: FileId,
+    /// The parsed document.
+    pub program: &'a Program,
+    /// The evaluation (ideally with its binding log, for hovers on names).
+    pub evaluated: &'a Evaluated,
+    /// The compile's facts per cut (empty when the program has errors).
+    pub cuts: &'a [CutFacts],
+    /// The names of the document.
+    pub index: Index,
+}
+
+impl<'a> Doc<'a> {
+    /// A view of an analysed document; builds its [`Index`].
+    pub fn new(
+        text: &'a str,
+        path: Option<&'a Path>,
+        file: FileId,
+        program: &'a Program,
+        evaluated: &'a Evaluated,
+        cuts: &'a [CutFacts],
+    ) -> Doc<'a> {
+        Doc {
+            text,
+            path,
+            file,
+            program,
+            evaluated,
+            cuts,
+            index: Index::build(program),
+        }
+    }
+
+    /// `offset` clamped to the text and moved back to a character boundary.
+    pub fn clamp(&self, offset: usize) -> usize {
+        let mut o = offset.min(self.text.len());
+        while !self.text.is_char_boundary(o) {
+            o -= 1;
+        }
+        o
+    }
+}
+
+/// The lexer's token at byte `pos` (one that contains it, else one that ends at it),
+/// with its byte range. Lexing errors and comments are not tokens.
+pub fn token_at(
+    text: &str,
+    pos: usize,
+) -> Option<(crate::syntax::lexer::Token<'_>, std::ops::Range<usize>)> {
+    let mut ending = None;
+    for (tok, range) in crate::syntax::lexer::raw_tokens(text) {
+        if range.start > pos {
+            break;
+        }
+        let Ok(tok) = tok else { continue };
+        if range.start <= pos && pos < range.end {
+            return Some((tok, range));
+        }
+        if range.end == pos {
+            ending = Some((tok, range));
+        }
+    }
+    ending
+}
