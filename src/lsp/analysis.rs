@@ -16,7 +16,7 @@ use crate::compile::adapt::AdaptedCut;
 use crate::compile::program::{resolve_library, ModelChoice};
 use crate::diag::Diagnostic;
 use crate::drawing::Drawing;
-use crate::eval::{evaluate_file, EvalLimits, Evaluated};
+use crate::eval::{evaluate_file_recorded, EvalLimits, Evaluated};
 use crate::library::builtin::builtin_model;
 use crate::skills::SkillModel;
 use crate::span::{FileId, SourceFile, SourceMap, Span};
@@ -74,7 +74,7 @@ pub fn analyze_cached(text: &str, path: Option<&Path>, cache: &mut AdaptCache) -
         ),
     };
     let source = SourceFile::new(name, path.map(Path::to_path_buf), text);
-    let evaluated = evaluate_file(source, dir, EvalLimits::default());
+    let evaluated = evaluate_file_recorded(source, dir, EvalLimits::default());
     let compile = evaluated.drawing.as_ref().map(|d| compile_facts(d, cache));
     Analysis {
         text: text.to_string(),

@@ -38,7 +38,7 @@ pub fn completion(doc: &Doc, offset: usize) -> Vec<CompletionItem> {
         }
         Context::Skill => {
             for s in super::skills::skill_names(doc) {
-                let detail = super::skills::skill_markdown(doc, &s);
+                let detail = super::skills::skill_summary(doc, &s);
                 items.push(item(&s, CompletionItemKind::ENUM_MEMBER, "0", detail));
             }
         }
@@ -74,9 +74,9 @@ pub fn completion(doc: &Doc, offset: usize) -> Vec<CompletionItem> {
             keywords(&mut items, "3");
         }
         Context::Statement => {
-            keywords(&mut items, "1");
             patterns(doc, &mut items);
             names(doc, pos, &mut items);
+            keywords(&mut items, "2");
         }
     }
     items

@@ -13,12 +13,22 @@ use crate::span::Span;
 /// How many cuts of a many-cut statement are listed one by one.
 pub const LISTED: usize = 5;
 
+/// `v` with at most `decimals` decimals, without trailing zeros.
+fn short(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    fmt_float(s.parse().unwrap_or(v))
+}
+
 fn mm(v: f64) -> String {
-    format!("{} mm", fmt_float(v * 1e3))
+    format!("{} mm", short(v * 1e3, 2))
 }
 
 fn deg(v: f64) -> String {
-    format!("{}°", fmt_float(v.to_degrees()))
+    format!("{}°", short(v.to_degrees(), 2))
+}
+
+fn prob(v: f64) -> String {
+    format!("{v:.3}")
 }
 
 fn span_of<T: PartialOrd + Copy>(vals: impl Iterator<Item = T>) -> Option<(T, T)> {
@@ -37,12 +47,12 @@ fn range_text(lo: f64, hi: f64, f: fn(f64) -> String) -> String {
 }
 
 /// The cuts a `cut` statement at `span` drew.
-pub fn cuts_of_cut<'a>(cuts: &'a [CutFacts], span: Span) -> Vec<&'a CutFacts> {
+pub fn cuts_of_cut(cuts: &[CutFacts], span: Span) -> Vec<&CutFacts> {
     cuts.iter().filter(|c| c.span == span).collect()
 }
 
 /// The cuts a pattern call statement at `span` drew (directly or through nested calls).
-pub fn cuts_of_call<'a>(cuts: &'a [CutFacts], span: Span) -> Vec<&'a CutFacts> {
+pub fn cuts_of_call(cuts: &[CutFacts], span: Span) -> Vec<&CutFacts> {
     cuts.iter().filter(|c| c.chain.contains(&span)).collect()
 }
 
@@ -55,11 +65,7 @@ fn skill_text(c: &CutFacts) -> String {
     } else {
         "recognised".to_string()
     };
-    format!(
-        "`{}` ({how}, posterior {})",
-        c.skill,
-        fmt_float(c.posterior)
-    )
+    format!("`{}` ({how}, posterior {})", c.skill, prob(c.posterior))
 }
 
 /// Full markdown for one cut.
@@ -109,7 +115,7 @@ pub fn many_cuts(cuts: &[&CutFacts], what: &str) -> String {
          - length {} · depth {} · tool_tilt {} · plane_offset {}\n",
         cuts.len(),
         skills.join(", "),
-        range_text(post.0, post.1, fmt_float),
+        range_text(post.0, post.1, prob),
         ll.0,
         ll.1,
         if ood > 0 {
@@ -128,7 +134,7 @@ pub fn many_cuts(cuts: &[&CutFacts], what: &str) -> String {
             "cut {}: `{}` {} · {} · depth {}{}  \n",
             c.index + 1,
             c.skill,
-            fmt_float(c.posterior),
+            prob(c.posterior),
             mm(c.length),
             mm(c.depth),
             if c.out_of_distribution { " · OOD" } else { "" }

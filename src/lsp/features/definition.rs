@@ -73,7 +73,7 @@ pub fn definition(doc: &Doc, offset: usize) -> Option<Definition> {
             StmtSiteKind::Use { path, path_span }
                 if path_span.start <= pos && pos <= path_span.end =>
             {
-                let target = match module_file(doc, path) {
+                let target = match module_file(doc, path, *path_span) {
                     Some(file) => Target::File { file, range: 0..0 },
                     None => Target::Path(module_path(doc, path).filter(|p| p.is_file())?),
                 };

@@ -48,6 +48,12 @@ pub fn hover(doc: &Doc, offset: usize) -> Option<Hover> {
             }
             _ => None,
         };
+        if let Token::Number(n) = &tok {
+            return Some(Hover {
+                range,
+                markdown: number(doc, n),
+            });
+        }
         if let Some(md) = word.and_then(|w| docs::keyword_markdown(&w)) {
             // On `cut` itself, the cut's facts say more than the keyword.
             if !matches!(tok, Token::Cut) {
@@ -67,8 +73,8 @@ pub fn hover(doc: &Doc, offset: usize) -> Option<Hover> {
         .min_by_key(|s| s.span.len())?;
     let errors = doc.evaluated.has_errors();
     let markdown = match &site.kind {
-        StmtSiteKind::Cut => describe(&cuts_of_cut(doc.cuts, site.span), "this statement", errors),
-        _ => describe(&cuts_of_call(doc.cuts, site.span), "this call", errors),
+        StmtSiteKind::Cut => describe(&cuts_of_cut(&doc.cuts, site.span), "this statement", errors),
+        _ => describe(&cuts_of_call(&doc.cuts, site.span), "this call", errors),
     };
     Some(Hover {
         range: site.span.range(),
@@ -100,7 +106,7 @@ fn occurrence(doc: &Doc, o: &super::index::Occurrence) -> Option<String> {
                     && o.span.end <= s.span.end
             });
             if let Some(call) = call {
-                let cuts = cuts_of_call(doc.cuts, call.span);
+                let cuts = cuts_of_call(&doc.cuts, call.span);
                 md.push_str("\n\n---\n\n");
                 md.push_str(&describe(&cuts, "this call", doc.evaluated.has_errors()));
             }
@@ -142,6 +148,33 @@ fn occurrence(doc: &Doc, o: &super::index::Occurrence) -> Option<String> {
         }
         Role::Field => Some(format!("component `{}` of a point", o.name)),
         Role::SkillName => super::skills::skill_markdown(doc, &o.name),
+    }
+}
+
+/// Markdown for a number literal: its dimension and value in SI, or how a plain
+/// number is read.
+fn number(doc: &Doc, n: &crate::syntax::lexer::Num) -> String {
+    let units = doc
+        .evaluated
+        .bindings
+        .as_ref()
+        .map_or(crate::units::Unit::Mm, |b| b.units);
+    match n.unit {
+        Some(u) => format!(
+            "{} {u}: {} (SI {} {})",
+            crate::eval::value::fmt_float(n.value),
+            crate::eval::value::with_article(&u.dim().to_string()),
+            n.value * u.to_si(),
+            crate::units::Unit::ALL
+                .iter()
+                .find(|(x, _)| x.dim() == u.dim() && x.to_si() == 1.0)
+                .map_or("", |(_, s)| s)
+        ),
+        None => format!(
+            "a plain number: where a length is expected it is {} {units} (the program's `units`); \
+             elsewhere it has no unit",
+            crate::eval::value::fmt_float(n.value)
+        ),
     }
 }
 

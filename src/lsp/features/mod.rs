@@ -24,14 +24,16 @@ pub mod semantic;
 pub mod skills;
 pub mod symbols;
 
+use super::Analysis;
 use crate::eval::Evaluated;
-use crate::span::FileId;
+use crate::span::{FileId, Span};
 use crate::syntax::ast::Program;
 use facts::CutFacts;
 use index::Index;
 use std::path::Path;
 
-/// One analysed document, as the features see it.
+/// One analysed document, as the features see it: borrowed from an [`Analysis`], plus
+/// the [`Index`] of its names and the compile's facts per cut.
 pub struct Doc<'a> {
     /// The document's text.
     pub text: &'a str,
@@ -41,30 +43,38 @@ pub struct Doc<'a> {
     pub file: FileId,
     /// The parsed document.
     pub program: &'a Program,
-    /// The evaluation (ideally with its binding log, for hovers on names).
+    /// The evaluation (with its binding log, for hovers on names).
     pub evaluated: &'a Evaluated,
     /// The compile's facts per cut (empty when the program has errors).
-    pub cuts: &'a [CutFacts],
+    pub cuts: Vec<CutFacts>,
     /// The names of the document.
     pub index: Index,
 }
 
+/// The program of a document that could not be loaded at all.
+static EMPTY: Program = Program {
+    items: Vec::new(),
+    span: Span {
+        file: FileId(0),
+        start: 0,
+        end: 0,
+    },
+};
+
 impl<'a> Doc<'a> {
-    /// A view of an analysed document; builds its [`Index`].
-    pub fn new(
-        text: &'a str,
-        path: Option<&'a Path>,
-        file: FileId,
-        program: &'a Program,
-        evaluated: &'a Evaluated,
-        cuts: &'a [CutFacts],
-    ) -> Doc<'a> {
+    /// The features' view of an analysis; builds its [`Index`] and cut facts.
+    pub fn new(a: &'a Analysis) -> Doc<'a> {
+        let program = a.program().unwrap_or(&EMPTY);
+        let cuts = match (a.drawing(), &a.compile) {
+            (Some(d), Some(c)) => facts::cut_facts(d, &c.cuts, a.model()),
+            _ => Vec::new(),
+        };
         Doc {
-            text,
-            path,
-            file,
+            text: &a.text,
+            path: a.path.as_deref(),
+            file: a.file,
             program,
-            evaluated,
+            evaluated: &a.evaluated,
             cuts,
             index: Index::build(program),
         }

@@ -86,8 +86,12 @@ fn param_info(p: &Param, text: &str) -> ParamInfo {
     }
 }
 
-/// The loaded file a `use` path of the document names, if the evaluation loaded it.
-pub fn module_file(doc: &Doc, path: &str) -> Option<FileId> {
+/// The loaded file a `use` path of the document (written at `at`) names, if the
+/// evaluation loaded it.
+pub fn module_file(doc: &Doc, path: &str, at: Span) -> Option<FileId> {
+    if let Some((file, _)) = doc.evaluated.used_at.iter().find(|(_, s)| *s == at) {
+        return Some(*file);
+    }
     let sources = &doc.evaluated.sources;
     if path.starts_with("std/") {
         return sources
@@ -133,12 +137,19 @@ pub fn visible_patterns(doc: &Doc) -> Vec<PatternInfo> {
         let StmtKind::Use { items, path } = &s.node else {
             continue;
         };
-        let Some(file) = module_file(doc, &path.node) else {
+        let Some(file) = module_file(doc, &path.node, path.span) else {
             continue;
         };
         let src = doc.evaluated.sources.get(file);
-        let program = crate::syntax::parse(file, &src.text).program;
-        for p in own_patterns(&program, &src.text, Some(&path.node)) {
+        let parsed;
+        let program = match doc.evaluated.programs.iter().find(|(f, _)| *f == file) {
+            Some((_, p)) => p,
+            None => {
+                parsed = crate::syntax::parse(file, &src.text).program;
+                &parsed
+            }
+        };
+        for p in own_patterns(program, &src.text, Some(&path.node)) {
             let wanted = match items {
                 UseItems::All => true,
                 UseItems::Names(names) => names.iter().any(|n| n.node == p.name),

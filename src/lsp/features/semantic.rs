@@ -207,8 +207,8 @@ fn comments(text: &str, gap: Range<usize>, out: &mut Vec<Tok>) {
         let rest = &g[i..];
         let end = if rest.starts_with("//") {
             rest.find('\n').unwrap_or(rest.len())
-        } else if rest.starts_with("/*") {
-            rest[2..].find("*/").map_or(rest.len(), |e| e + 4)
+        } else if let Some(body) = rest.strip_prefix("/*") {
+            body.find("*/").map_or(rest.len(), |e| e + 4)
         } else {
             i += rest.chars().next().map_or(1, char::len_utf8);
             continue;

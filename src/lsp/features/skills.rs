@@ -45,12 +45,18 @@ pub fn skill_names(doc: &Doc) -> Vec<String> {
 
 /// Markdown for the skill `name` of the document's library.
 pub fn skill_markdown(doc: &Doc, name: &str) -> Option<String> {
+    let summary = skill_summary(doc, name)?;
+    Some(format!("**`{name}`** (skill): {summary}"))
+}
+
+/// One line on the skill `name` of the document's library: its demonstrations, weight,
+/// cut lengths and training log-likelihoods.
+pub fn skill_summary(doc: &Doc, name: &str) -> Option<String> {
     let lib = library(doc)?;
     let c = lib.components.iter().find(|c| c.name == name)?;
     Some(format!(
-        "**`{}`** (skill): {} demonstrations, mixture weight {:.2}; cuts {:.0} ± {:.0} mm long, \
+        "{} demonstrations, mixture weight {:.2}; cuts {:.0} ± {:.0} mm long, \
          training log-likelihood {:.1} to {:.1}",
-        c.name,
         c.demonstrations,
         c.weight,
         c.cut_length.mean * 1e3,
