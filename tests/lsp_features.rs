@@ -1,6 +1,6 @@
 //! The language server's editor features, tested as an engine (no protocol).
 //!
-//! Fixtures are files under `tests/fixtures/lsp/`. A cursor is either a `$0` marker in
+//! Fixtures are files under `tests/fixtures/lsp/features/`. A cursor is either a `$0` marker in
 //! the file (rust-analyzer style; removed before analysis) or, for fixtures that hold
 //! many cases, the first match of a needle plus a shift. Each feature has insta
 //! snapshots; `lsp_robustness.rs` runs every feature at every offset.
@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 fn fixture_path(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures/lsp")
+        .join("tests/fixtures/lsp/features")
         .join(name)
 }
 

@@ -16,15 +16,19 @@ fn carve_files() -> Vec<PathBuf> {
         "examples/parts",
         "stdlib",
         "tests/fixtures/lsp",
-        "tests/fixtures/lsp/completion",
         "tests/fixtures/lsp/parts",
+        "tests/fixtures/lsp/features",
+        "tests/fixtures/lsp/features/completion",
+        "tests/fixtures/lsp/features/parts",
     ] {
         let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
             continue;
         };
         for e in entries {
             let p = e.unwrap().path();
-            if p.extension().is_some_and(|x| x == "carve") {
+            // The language server's 1,000-line bench fixture is left to its own tests.
+            let small = std::fs::metadata(&p).is_ok_and(|m| m.len() < 8000);
+            if p.extension().is_some_and(|x| x == "carve") && small {
                 out.push(p);
             }
         }
@@ -83,7 +87,7 @@ fn every_prefix_while_typing() {
     for f in [
         "examples/rope.carve",
         "stdlib/rope.carve",
-        "tests/fixtures/lsp/hover.carve",
+        "tests/fixtures/lsp/features/hover.carve",
     ] {
         let text = std::fs::read_to_string(root.join(f)).unwrap();
         let cuts: Vec<usize> = (0..=text.len())
