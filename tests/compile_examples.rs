@@ -1,6 +1,7 @@
-//! Every example compiles with the built-in library; the written `.traj` is parsed back
-//! and checked; a failing compile leaves an existing output untouched; two compiles are
-//! byte-identical.
+//! Every example compiles through the `carvec` binary with the built-in library; the written
+//! `.traj` is parsed back and checked; a failing compile leaves an existing output
+//! untouched; two compiles are byte-identical. (`tests/compile_snapshots.rs` checks the
+//! compiled `.traj` of every example and standard pattern in more detail, in process.)
 
 use carvec::motion::format::Format;
 use std::path::Path;

@@ -8,11 +8,14 @@
 //! the documentation cannot drift from the code. Snapshots print lengths in millimetres
 //! and angles in degrees rounded to 1e-4.
 
+mod std_examples;
+
 use carvec::drawing::{Cut, Drawing};
 use carvec::eval::{evaluate_path, evaluate_source, Evaluated};
 use carvec::geom::{Aabb, Curve};
 use std::fmt::Write;
 use std::path::Path;
+use std_examples::{documented_patterns, example_call};
 
 /// A number rounded to 4 decimals, without `-0`.
 fn r4(x: f64) -> String {
@@ -184,27 +187,6 @@ fn examples_evaluate_cleanly() {
     }
 }
 
-/// A pattern's doc comment and name, from a standard module's source.
-fn documented_patterns(src: &str) -> Vec<(String, String)> {
-    let lines: Vec<&str> = src.lines().collect();
-    let mut out = vec![];
-    for (i, l) in lines.iter().enumerate() {
-        let Some(rest) = l.trim_start().strip_prefix("pattern ") else {
-            continue;
-        };
-        let name = rest.split('(').next().unwrap().trim().to_string();
-        let mut doc = vec![];
-        let mut j = i;
-        while j > 0 && lines[j - 1].trim_start().starts_with("///") {
-            j -= 1;
-            doc.push(lines[j].trim_start().trim_start_matches("///").trim());
-        }
-        doc.reverse();
-        out.push((name, doc.join(" ")));
-    }
-    out
-}
-
 /// The number after `word` in `text`, e.g. `carves 40 cuts`.
 fn number_after(text: &str, word: &str) -> Option<f64> {
     let rest = &text[text.find(word)? + word.len()..];
@@ -220,10 +202,7 @@ fn standard_patterns_run_their_documented_examples() {
     let mut count = 0;
     for (module, src) in carvec::stdlib::MODULES {
         for (name, doc) in documented_patterns(src) {
-            let call = doc
-                .split("Example: `")
-                .nth(1)
-                .and_then(|r| r.split('`').next())
+            let call = example_call(&doc)
                 .unwrap_or_else(|| panic!("std/{module} `{name}`: no `Example: ` in its doc"));
             assert!(
                 call.starts_with(&format!("{name}(")),
