@@ -13,6 +13,7 @@ pub mod cuts;
 pub mod demos;
 pub mod explain;
 pub mod learn;
+pub mod lsp;
 pub mod output;
 pub mod preview;
 pub mod skills;
@@ -31,7 +32,8 @@ pub mod table;
     carvec cuts examples/rope.carve --json                 the drawing with sampled observations\n  \
     carvec learn stdlib/demos/synthetic -o oak.json        learn a skill library from demonstrations\n  \
     carvec skills show default                             the skills of the built-in library\n  \
-    carvec skills plot default -o skills.svg               draw them (mean ± 2σ over phase)\n\n\
+    carvec skills plot default -o skills.svg               draw them (mean ± 2σ over phase)\n  \
+    carvec lsp                                             language server for editors (stdio)\n\n\
     Docs: docs/README.md")]
 pub struct Cli {
     /// What to do; without a command, compile `FILE -o OUT`.
@@ -64,6 +66,9 @@ pub enum Command {
     /// Learn a skill library from a folder of demonstrations.
     /// Example: `carvec learn demos/ -o oak.json`
     Learn(Box<learn::LearnArgs>),
+    /// Run the language server on stdin/stdout, for editors (see docs/editors.md).
+    /// Example: `carvec lsp`
+    Lsp(lsp::LspArgs),
     /// Draw what a program will carve as an SVG: top view to scale, depth and tool
     /// angle along each cut; failing cuts marked red.
     /// Example: `carvec preview rope.carve -o rope.svg`
@@ -84,6 +89,7 @@ pub fn main() -> ExitCode {
         Some(Command::Demos(args)) => demos::run(args),
         Some(Command::Explain(args)) => explain::run(args),
         Some(Command::Learn(args)) => learn::run(&args),
+        Some(Command::Lsp(args)) => lsp::run(args),
         Some(Command::Preview(args)) => preview::run(args),
         Some(Command::Skills(args)) => skills::run(&args),
     }

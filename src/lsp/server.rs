@@ -1,0 +1,442 @@
+//! The protocol layer: JSON-RPC over stdio, documents, requests.
+//!
+//! One thread reads frames ([`super::transport`]), one writes them, the analysis and
+//! motion threads compute ([`super::worker`]), and this module's loop owns the state:
+//! the open documents (full text sync; ranged changes are applied too), their newest
+//! analysis and the diagnostics published for it. Every analysed version is published
+//! with its version number; a result for a version the document has moved past is
+//! dropped. Requests about a document wait until its current version is analysed, so
+//! a hover never reads an older text's offsets. Unknown requests get `MethodNotFound`,
+//! bad parameters `InvalidParams`, anything before `initialize` `ServerNotInitialized`;
+//! unknown notifications are ignored. A panic while handling a message is caught,
+//! logged on stderr and answered with `InternalError`.
+
+use super::handlers;
+use super::position::LineIndex;
+use super::transport::{self, frame_message, Incoming};
+use super::uri::uri_path;
+use super::worker::{self, Done, Job, Latest, Work};
+use super::Analysis;
+use crossbeam_channel::{select, Receiver, Sender};
+use lsp_server::{ErrorCode, Message, Notification, Request, RequestId, Response};
+use lsp_types::notification::{self as notif, Notification as _};
+use lsp_types::{
+    DidChangeTextDocumentParams, DidCloseTextDocumentParams, DidOpenTextDocumentParams,
+    DidSaveTextDocumentParams, PublishDiagnosticsParams, Uri,
+};
+use std::collections::HashMap;
+use std::io::{BufRead, Write};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Arc;
+use std::time::Duration;
+
+/// When the server runs the full motion check (the slow last stage of a compile).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MotionCheck {
+    /// After every analysis that is free of errors, in the background.
+    #[default]
+    OnChange,
+    /// When a document is opened or saved.
+    OnSave,
+    /// Never.
+    Off,
+}
+
+/// Options of the server.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// How long the client must be quiet before a document is analysed.
+    pub debounce: Duration,
+    /// When the full motion check runs.
+    pub motion_check: MotionCheck,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            debounce: Duration::from_millis(10),
+            motion_check: MotionCheck::OnChange,
+        }
+    }
+}
+
+/// One open document.
+struct Document {
+    version: i32,
+    text: String,
+    analysis: Option<Arc<Analysis>>,
+    /// The version `analysis` is of.
+    analysed: Option<i32>,
+    front: Vec<lsp_types::Diagnostic>,
+    /// Requests waiting for the current version's analysis.
+    waiting: Vec<Request>,
+}
+
+struct Server {
+    opts: Options,
+    out: Sender<Vec<u8>>,
+    work: Sender<Work>,
+    latest: Latest,
+    /// Open documents by URI (as text: `Uri` hashes by its text anyway).
+    docs: HashMap<String, Document>,
+    shutdown: bool,
+}
+
+/// Serves one client on `input`/`output` until `exit` or the end of the input;
+/// returns the process exit code (0 after a `shutdown` request, 1 otherwise).
+pub fn run(
+    opts: Options,
+    input: impl BufRead + Send + 'static,
+    output: impl Write + Send + 'static,
+) -> i32 {
+    let (in_tx, in_rx) = crossbeam_channel::unbounded::<Incoming>();
+    let (out_tx, out_rx) = crossbeam_channel::unbounded::<Vec<u8>>();
+    let (work_tx, work_rx) = crossbeam_channel::unbounded::<Work>();
+    let (done_tx, done_rx) = crossbeam_channel::unbounded::<Done>();
+    let latest = Latest::default();
+    let threads = std::thread::Builder::new()
+        .name("carvec-lsp-reader".into())
+        .spawn(move || transport::read_loop(input, in_tx))
+        .and_then(|_| {
+            std::thread::Builder::new()
+                .name("carvec-lsp-writer".into())
+                .spawn(move || transport::write_loop(output, out_rx))
+        })
+        .and_then(|writer| {
+            worker::spawn(work_rx, done_tx, latest.clone(), opts.debounce).map(|_| writer)
+        });
+    let writer = match threads {
+        Ok(w) => w,
+        Err(e) => {
+            eprintln!("carvec lsp: cannot start a thread: {e}");
+            return 2;
+        }
+    };
+    let mut server = Server {
+        opts,
+        out: out_tx,
+        work: work_tx,
+        latest,
+        docs: HashMap::new(),
+        shutdown: false,
+    };
+    let code = server.main_loop(&in_rx, &done_rx);
+    drop(server);
+    let _ = writer.join();
+    code
+}
+
+impl Server {
+    fn send(&self, msg: Message) {
+        let _ = self.out.send(frame_message(&msg));
+    }
+
+    fn reply_err(&self, id: RequestId, code: ErrorCode, message: impl Into<String>) {
+        self.send(Response::new_err(id, code as i32, message.into()).into());
+    }
+
+    fn main_loop(&mut self, input: &Receiver<Incoming>, done: &Receiver<Done>) -> i32 {
+        if !self.initialize(input) {
+            return 1;
+        }
+        loop {
+            select! {
+                recv(input) -> msg => match msg {
+                    Ok(Incoming::Message(m)) => {
+                        if let Some(code) = self.guarded(m) {
+                            return code;
+                        }
+                    }
+                    Ok(Incoming::Malformed(reply)) => {
+                        if let Some(bytes) = reply {
+                            let _ = self.out.send(bytes);
+                        }
+                    }
+                    Err(_) => return 1, // the client went away without `exit`
+                },
+                recv(done) -> d => {
+                    if let Ok(d) = d {
+                        self.finished(d);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Waits for `initialize`, answers it; false if the client left or sent `exit`.
+    fn initialize(&mut self, input: &Receiver<Incoming>) -> bool {
+        while let Ok(incoming) = input.recv() {
+            match incoming {
+                Incoming::Malformed(reply) => {
+                    if let Some(bytes) = reply {
+                        let _ = self.out.send(bytes);
+                    }
+                }
+                Incoming::Message(Message::Request(r)) if r.method == "initialize" => {
+                    let result = serde_json::json!({
+                        "capabilities": handlers::capabilities(),
+                        "serverInfo": { "name": "carvec", "version": env!("CARGO_PKG_VERSION") },
+                    });
+                    self.send(Response::new_ok(r.id, result).into());
+                    return true;
+                }
+                Incoming::Message(Message::Request(r)) => self.reply_err(
+                    r.id,
+                    ErrorCode::ServerNotInitialized,
+                    "the server is not initialised yet",
+                ),
+                Incoming::Message(Message::Notification(n)) if n.method == "exit" => return false,
+                Incoming::Message(_) => {}
+            }
+        }
+        false
+    }
+
+    /// Handles one message, catching a panic; `Some(code)` ends the server.
+    fn guarded(&mut self, msg: Message) -> Option<i32> {
+        let id = match &msg {
+            Message::Request(r) => Some(r.id.clone()),
+            _ => None,
+        };
+        match catch_unwind(AssertUnwindSafe(|| self.handle(msg))) {
+            Ok(r) => r,
+            Err(_) => {
+                eprintln!("carvec lsp: a message handler panicked");
+                if let Some(id) = id {
+                    self.reply_err(
+                        id,
+                        ErrorCode::InternalError,
+                        "internal error (see the server log)",
+                    );
+                }
+                None
+            }
+        }
+    }
+
+    fn handle(&mut self, msg: Message) -> Option<i32> {
+        match msg {
+            Message::Request(r) => self.request(r),
+            Message::Notification(n) => return self.notification(n),
+            Message::Response(_) => {} // the server sends no requests
+        }
+        None
+    }
+
+    fn request(&mut self, r: Request) {
+        if self.shutdown {
+            return self.reply_err(
+                r.id,
+                ErrorCode::InvalidRequest,
+                "the server is shutting down",
+            );
+        }
+        match r.method.as_str() {
+            "shutdown" => {
+                self.shutdown = true;
+                self.send(Response::new_ok(r.id, serde_json::Value::Null).into());
+            }
+            "initialize" => self.reply_err(r.id, ErrorCode::InvalidRequest, "already initialised"),
+            m if handlers::find(m).is_some() => self.document_request(r),
+            m => {
+                let msg = format!("unknown method `{m}`");
+                self.reply_err(r.id, ErrorCode::MethodNotFound, msg)
+            }
+        }
+    }
+
+    /// A request about one document: answered now if its analysis is current, else
+    /// when it is.
+    fn document_request(&mut self, r: Request) {
+        let Some(uri) = handlers::document_of(&r.params) else {
+            return self.reply_err(r.id, ErrorCode::InvalidParams, "no `textDocument.uri`");
+        };
+        match self.docs.get_mut(uri.as_str()) {
+            None => self.send(Response::new_ok(r.id, serde_json::Value::Null).into()),
+            Some(doc) if doc.analysed == Some(doc.version) => {
+                let a = doc.analysis.clone();
+                self.answer(r, a.as_deref());
+            }
+            Some(doc) => doc.waiting.push(r),
+        }
+    }
+
+    fn answer(&self, r: Request, analysis: Option<&Analysis>) {
+        let Some(handler) = handlers::find(&r.method) else {
+            return self.reply_err(r.id, ErrorCode::MethodNotFound, "unknown method");
+        };
+        let Some(a) = analysis else {
+            return self.send(Response::new_ok(r.id, serde_json::Value::Null).into());
+        };
+        let id = r.id.clone();
+        match catch_unwind(AssertUnwindSafe(|| handler(a, r.params))) {
+            Ok(Ok(value)) => self.send(Response::new_ok(id, value).into()),
+            Ok(Err(e)) => self.reply_err(id, ErrorCode::InvalidParams, e),
+            Err(_) => {
+                eprintln!("carvec lsp: the `{}` handler panicked", r.method);
+                self.reply_err(
+                    id,
+                    ErrorCode::InternalError,
+                    "internal error (see the server log)",
+                );
+            }
+        }
+    }
+
+    fn notification(&mut self, n: Notification) -> Option<i32> {
+        let method = n.method.clone();
+        let result = match method.as_str() {
+            "exit" => return Some(if self.shutdown { 0 } else { 1 }),
+            notif::DidOpenTextDocument::METHOD => n
+                .extract::<DidOpenTextDocumentParams>(&method)
+                .map(|p| self.opened(p)),
+            notif::DidChangeTextDocument::METHOD => n
+                .extract::<DidChangeTextDocumentParams>(&method)
+                .map(|p| self.changed(p)),
+            notif::DidSaveTextDocument::METHOD => n
+                .extract::<DidSaveTextDocumentParams>(&method)
+                .map(|p| self.saved(p)),
+            notif::DidCloseTextDocument::METHOD => n
+                .extract::<DidCloseTextDocumentParams>(&method)
+                .map(|p| self.closed(p)),
+            _ => Ok(()), // `initialized`, `$/cancelRequest`, `$/setTrace`, ...
+        };
+        if let Err(e) = result {
+            eprintln!("carvec lsp: ignoring `{method}` with bad parameters: {e}");
+        }
+        None
+    }
+
+    fn opened(&mut self, p: DidOpenTextDocumentParams) {
+        let doc = p.text_document;
+        self.docs.insert(
+            doc.uri.as_str().to_owned(),
+            Document {
+                version: doc.version,
+                text: doc.text,
+                analysis: None,
+                analysed: None,
+                front: Vec::new(),
+                waiting: Vec::new(),
+            },
+        );
+        self.schedule(&doc.uri, self.opts.motion_check != MotionCheck::Off);
+    }
+
+    fn changed(&mut self, p: DidChangeTextDocumentParams) {
+        let Some(doc) = self.docs.get_mut(p.text_document.uri.as_str()) else {
+            return eprintln!("carvec lsp: a change of a document that is not open");
+        };
+        for change in p.content_changes {
+            match change.range {
+                None => doc.text = change.text,
+                Some(range) => {
+                    let ix = LineIndex::new(&doc.text);
+                    let (start, end) = (ix.offset(range.start), ix.offset(range.end));
+                    doc.text.replace_range(start..end.max(start), &change.text);
+                }
+            }
+        }
+        doc.version = p.text_document.version;
+        self.schedule(
+            &p.text_document.uri,
+            self.opts.motion_check == MotionCheck::OnChange,
+        );
+    }
+
+    fn saved(&mut self, p: DidSaveTextDocumentParams) {
+        if let (Some(text), Some(doc)) = (p.text, self.docs.get_mut(p.text_document.uri.as_str())) {
+            doc.text = text;
+        }
+        // A saved file may be `use`d by the other open documents: analyse them all.
+        let uris: Vec<Uri> = self.docs.keys().filter_map(|u| u.parse().ok()).collect();
+        for uri in uris {
+            let check = self.opts.motion_check != MotionCheck::Off
+                && (uri == p.text_document.uri || self.opts.motion_check == MotionCheck::OnChange);
+            self.schedule(&uri, check);
+        }
+    }
+
+    fn closed(&mut self, p: DidCloseTextDocumentParams) {
+        let uri = p.text_document.uri;
+        if let Some(doc) = self.docs.remove(uri.as_str()) {
+            for r in doc.waiting {
+                self.send(Response::new_ok(r.id, serde_json::Value::Null).into());
+            }
+        }
+        if let Ok(mut m) = self.latest.lock() {
+            m.remove(uri.as_str());
+        }
+        let _ = self.work.send(Work::Forget(uri.clone()));
+        self.publish(uri, Vec::new(), None);
+    }
+
+    fn schedule(&mut self, uri: &Uri, motion_check: bool) {
+        let Some(doc) = self.docs.get(uri.as_str()) else {
+            return;
+        };
+        if let Ok(mut m) = self.latest.lock() {
+            m.insert(uri.as_str().to_owned(), doc.version);
+        }
+        let _ = self.work.send(Work::Analyze(Job {
+            uri: uri.clone(),
+            version: doc.version,
+            text: doc.text.clone(),
+            path: uri_path(uri),
+            motion_check,
+        }));
+    }
+
+    fn publish(&self, uri: Uri, diagnostics: Vec<lsp_types::Diagnostic>, version: Option<i32>) {
+        let params = PublishDiagnosticsParams {
+            uri,
+            diagnostics,
+            version,
+        };
+        self.send(Notification::new(notif::PublishDiagnostics::METHOD.into(), params).into());
+    }
+
+    /// A worker's result: published if it is for the document's current version.
+    fn finished(&mut self, d: Done) {
+        match d {
+            Done::Analysed {
+                uri,
+                version,
+                analysis,
+                diagnostics,
+            } => {
+                let Some(doc) = self.docs.get_mut(uri.as_str()) else {
+                    return;
+                };
+                if doc.version != version {
+                    return;
+                }
+                doc.analysis = analysis;
+                doc.analysed = Some(version);
+                doc.front = diagnostics.clone();
+                let waiting = std::mem::take(&mut doc.waiting);
+                let a = doc.analysis.clone();
+                self.publish(uri, diagnostics, Some(version));
+                for r in waiting {
+                    self.answer(r, a.as_deref());
+                }
+            }
+            Done::Checked {
+                uri,
+                version,
+                diagnostics,
+            } => {
+                let Some(doc) = self.docs.get(uri.as_str()) else {
+                    return;
+                };
+                if doc.version != version || doc.analysed != Some(version) || diagnostics.is_empty()
+                {
+                    return;
+                }
+                let mut all = doc.front.clone();
+                all.extend(diagnostics);
+                self.publish(uri, all, Some(version));
+            }
+        }
+    }
+}

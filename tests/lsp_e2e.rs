@@ -1,0 +1,223 @@
+//! End to end: the built `carvec lsp` as a process, spoken to in JSON-RPC over stdio.
+//!
+//! initialize, initialized, garbage (not JSON, a broken header, an unknown method),
+//! didOpen of a program with an error, its publishDiagnostics at the right range,
+//! didChange that fixes it, empty diagnostics, shutdown and exit. Every wait has a
+//! timeout and the child is killed on drop, so the test cannot hang.
+
+use carvec::lsp::transport::{frame, read_frame};
+use serde_json::{json, Value};
+use std::io::{BufReader, Write};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{channel, Receiver};
+use std::time::{Duration, Instant};
+
+const WAIT: Duration = Duration::from_secs(30);
+
+struct Client {
+    child: Child,
+    stdin: Option<ChildStdin>,
+    from_server: Receiver<Value>,
+}
+
+impl Drop for Client {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+impl Client {
+    fn start(args: &[&str]) -> Client {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_carvec"))
+            .arg("lsp")
+            .args(args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("carvec lsp starts");
+        let stdout = child.stdout.take().expect("piped");
+        let (tx, rx) = channel();
+        std::thread::spawn(move || {
+            let mut r = BufReader::new(stdout);
+            while let Ok(Some(Ok(body))) = read_frame(&mut r) {
+                let v: Value = serde_json::from_str(&body).expect("the server sends JSON");
+                if tx.send(v).is_err() {
+                    return;
+                }
+            }
+        });
+        let stdin = child.stdin.take();
+        Client {
+            child,
+            stdin,
+            from_server: rx,
+        }
+    }
+
+    fn raw(&mut self, bytes: &[u8]) {
+        let stdin = self.stdin.as_mut().expect("open");
+        stdin
+            .write_all(bytes)
+            .and_then(|_| stdin.flush())
+            .expect("server reads");
+    }
+
+    fn send(&mut self, msg: Value) {
+        let mut msg = msg;
+        msg["jsonrpc"] = json!("2.0");
+        self.raw(&frame(&msg.to_string()));
+    }
+
+    /// The next message the server sends that satisfies `pred` (others are skipped).
+    fn expect(&mut self, what: &str, pred: impl Fn(&Value) -> bool) -> Value {
+        let deadline = Instant::now() + WAIT;
+        loop {
+            let left = deadline.saturating_duration_since(Instant::now());
+            match self.from_server.recv_timeout(left) {
+                Ok(v) if pred(&v) => return v,
+                Ok(_) => {}
+                Err(_) => panic!("timed out waiting for {what}"),
+            }
+        }
+    }
+
+    fn diagnostics(&mut self, uri: &str, version: i64) -> Vec<Value> {
+        let v = self.expect(&format!("diagnostics of version {version}"), |v| {
+            v["method"] == "textDocument/publishDiagnostics"
+                && v["params"]["uri"] == uri
+                && v["params"]["version"] == version
+        });
+        v["params"]["diagnostics"]
+            .as_array()
+            .expect("a list")
+            .clone()
+    }
+}
+
+const URI: &str = "file:///nonexistent/e2e/board.carve";
+const BROKEN: &str = "units mm\nlet w = 50mm\ncut line from (8, 7) to (8 + wdith, 7)\n";
+const FIXED: &str = "units mm\nlet w = 50mm\ncut line from (8mm, 7mm) to (8mm + w, 7mm)\n";
+
+#[test]
+fn a_session_from_initialize_to_exit() {
+    let mut c = Client::start(&["--motion-check", "off"]);
+    c.send(json!({"id": 1, "method": "initialize", "params": {"capabilities": {}}}));
+    let init = c.expect("initialize result", |v| v["id"] == 1);
+    let caps = &init["result"]["capabilities"];
+    assert_eq!(caps["textDocumentSync"]["change"], 1, "full sync: {caps}");
+    assert_eq!(caps["positionEncoding"], "utf-16");
+    c.send(json!({"method": "initialized", "params": {}}));
+
+    // Garbage: a body that is not JSON, a header without a length, an unknown method,
+    // a request whose parameters are not an object.
+    c.raw(&frame("{this is not json"));
+    c.expect("a parse error", |v| v["error"]["code"] == -32700);
+    c.raw(b"Content-Type: nothing\r\n\r\n");
+    c.send(json!({"id": 2, "method": "carvec/noSuchThing", "params": {}}));
+    let e = c.expect("method not found", |v| v["id"] == 2);
+    assert_eq!(e["error"]["code"], -32601);
+    c.send(json!({"method": "textDocument/didOpen", "params": [1, 2, 3]}));
+
+    c.send(
+        json!({"method": "textDocument/didOpen", "params": {"textDocument": {
+        "uri": URI, "languageId": "carve", "version": 1, "text": BROKEN}}}),
+    );
+    let d = c.diagnostics(URI, 1);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0]["code"], "E0201");
+    assert_eq!(d[0]["severity"], 1);
+    let col = BROKEN
+        .lines()
+        .nth(2)
+        .and_then(|l| l.find("wdith"))
+        .expect("typo");
+    assert_eq!(col, 29);
+    assert_eq!(
+        d[0]["range"],
+        json!({"start": {"line": 2, "character": col}, "end": {"line": 2, "character": col + 5}})
+    );
+    assert!(d[0]["message"].as_str().unwrap_or("").contains("wdith"));
+
+    c.send(json!({"method": "textDocument/didChange", "params": {
+        "textDocument": {"uri": URI, "version": 2},
+        "contentChanges": [{"text": FIXED}]}}));
+    let d = c.diagnostics(URI, 2);
+    assert!(d.is_empty(), "{d:?}");
+
+    c.send(json!({"id": 3, "method": "shutdown"}));
+    let r = c.expect("shutdown result", |v| v["id"] == 3);
+    assert_eq!(r["result"], Value::Null);
+    c.send(json!({"method": "exit"}));
+    let deadline = Instant::now() + WAIT;
+    let status = loop {
+        if let Some(s) = c.child.try_wait().expect("wait") {
+            break s;
+        }
+        assert!(Instant::now() < deadline, "the server did not exit");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert!(status.success(), "{status}");
+}
+
+const DEEP: &str =
+    "units mm\nworkpiece surface_z=-18.2 origin=(350, -90) heading=0deg size=(250, 180)\n\
+                    limits max_depth=5.2mm\nset plane_offset=-5\ncut line from (8, 7) to (58, 7)\n";
+
+/// The background motion check adds its diagnostics to the version it checked, and a
+/// burst of changes ends with the newest version's diagnostics: published versions
+/// never go back.
+#[test]
+fn motion_check_in_the_background_and_versions_never_go_back() {
+    let mut c = Client::start(&[]);
+    c.send(json!({"id": 1, "method": "textDocument/hover", "params": {}}));
+    let e = c.expect("not initialised", |v| v["id"] == 1);
+    assert_eq!(e["error"]["code"], -32002);
+    c.send(json!({"id": 2, "method": "initialize", "params": {"capabilities": {}}}));
+    c.expect("initialize result", |v| v["id"] == 2);
+    c.send(json!({"method": "initialized", "params": {}}));
+    c.send(
+        json!({"method": "textDocument/didOpen", "params": {"textDocument": {
+        "uri": URI, "languageId": "carve", "version": 1, "text": DEEP}}}),
+    );
+    assert!(
+        c.diagnostics(URI, 1).is_empty(),
+        "front end and adapt are clean"
+    );
+    let d = c.diagnostics(URI, 1);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0]["code"], "E0711");
+    assert_eq!(d[0]["range"]["start"], json!({"line": 4, "character": 0}));
+
+    for version in 2..=6 {
+        let text = if version < 6 {
+            DEEP.replace("5.2mm", &format!("5.{version}mm"))
+        } else {
+            DEEP.replace("5.2mm", "8mm")
+        };
+        c.send(json!({"method": "textDocument/didChange", "params": {
+            "textDocument": {"uri": URI, "version": version},
+            "contentChanges": [{"text": text}]}}));
+    }
+    let mut newest = 0;
+    let deadline = Instant::now() + Duration::from_secs(3);
+    let mut last = Vec::new();
+    while let Ok(v) = c
+        .from_server
+        .recv_timeout(deadline.saturating_duration_since(Instant::now()))
+    {
+        if v["method"] != "textDocument/publishDiagnostics" {
+            continue;
+        }
+        let version = v["params"]["version"].as_i64().expect("versioned");
+        assert!(version >= newest, "version {version} after {newest}");
+        newest = version;
+        last = v["params"]["diagnostics"].as_array().expect("list").clone();
+    }
+    assert_eq!(newest, 6);
+    assert!(last.is_empty(), "{last:?}");
+    c.send(json!({"id": 3, "method": "shutdown"}));
+    c.expect("shutdown result", |v| v["id"] == 3);
+    c.send(json!({"method": "exit"}));
+}
