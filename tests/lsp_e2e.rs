@@ -18,6 +18,8 @@ struct Client {
     child: Child,
     stdin: Option<ChildStdin>,
     from_server: Receiver<Value>,
+    /// Messages received while waiting for another one.
+    backlog: Vec<Value>,
 }
 
 impl Drop for Client {
@@ -53,6 +55,7 @@ impl Client {
             child,
             stdin,
             from_server: rx,
+            backlog: Vec::new(),
         }
     }
 
@@ -70,14 +73,18 @@ impl Client {
         self.raw(&frame(&msg.to_string()));
     }
 
-    /// The next message the server sends that satisfies `pred` (others are skipped).
+    /// The first message from the server that satisfies `pred` (others are kept for
+    /// later calls).
     fn expect(&mut self, what: &str, pred: impl Fn(&Value) -> bool) -> Value {
+        if let Some(i) = self.backlog.iter().position(&pred) {
+            return self.backlog.remove(i);
+        }
         let deadline = Instant::now() + WAIT;
         loop {
             let left = deadline.saturating_duration_since(Instant::now());
             match self.from_server.recv_timeout(left) {
                 Ok(v) if pred(&v) => return v,
-                Ok(_) => {}
+                Ok(v) => self.backlog.push(v),
                 Err(_) => panic!("timed out waiting for {what}"),
             }
         }
@@ -217,6 +224,68 @@ fn motion_check_in_the_background_and_versions_never_go_back() {
     }
     assert_eq!(newest, 6);
     assert!(last.is_empty(), "{last:?}");
+    c.send(json!({"id": 3, "method": "shutdown"}));
+    c.expect("shutdown result", |v| v["id"] == 3);
+    c.send(json!({"method": "exit"}));
+}
+
+const FEATURES: &str = "units mm\n/// Two strokes.\npattern pair(length=50mm) {\n  cut line from (8, 7) to (8mm + length, 7)\n  cut line from (8, 20) to (8mm + length, 20)\n}\npair()\n";
+
+/// Every wired request answers over the wire, also for positions out of range, and
+/// malformed parameters get `InvalidParams`.
+#[test]
+fn editor_requests_over_the_wire() {
+    let mut c = Client::start(&["--motion-check", "off"]);
+    c.send(json!({"id": 1, "method": "initialize", "params": {"capabilities": {}}}));
+    let init = c.expect("initialize result", |v| v["id"] == 1);
+    let caps = &init["result"]["capabilities"];
+    for cap in [
+        "hoverProvider",
+        "definitionProvider",
+        "documentSymbolProvider",
+        "completionProvider",
+        "semanticTokensProvider",
+    ] {
+        assert!(!caps[cap].is_null(), "{cap} advertised: {caps}");
+    }
+    c.send(json!({"method": "initialized", "params": {}}));
+    c.send(
+        json!({"method": "textDocument/didOpen", "params": {"textDocument": {
+        "uri": URI, "languageId": "carve", "version": 1, "text": FEATURES}}}),
+    );
+    let at = |line: u32, character: u32| json!({"textDocument": {"uri": URI}, "position": {"line": line, "character": character}});
+    c.send(json!({"id": 10, "method": "textDocument/hover", "params": at(6, 1)}));
+    c.send(json!({"id": 11, "method": "textDocument/definition", "params": at(6, 1)}));
+    c.send(json!({"id": 12, "method": "textDocument/documentSymbol", "params": {"textDocument": {"uri": URI}}}));
+    c.send(json!({"id": 13, "method": "textDocument/completion", "params": at(6, 5)}));
+    c.send(json!({"id": 14, "method": "textDocument/semanticTokens/full", "params": {"textDocument": {"uri": URI}}}));
+    c.send(json!({"id": 15, "method": "textDocument/hover", "params": at(999, 999)}));
+    c.send(json!({"id": 16, "method": "textDocument/hover", "params": {"textDocument": {"uri": URI}, "position": "nowhere"}}));
+    c.send(json!({"id": 17, "method": "textDocument/hover", "params": {"textDocument": {"uri": "file:///not/open.carve"}, "position": {"line": 0, "character": 0}}}));
+
+    let hover = c.expect("hover", |v| v["id"] == 10);
+    let text = hover["result"]["contents"]["value"].as_str().unwrap_or("");
+    assert!(text.contains("pair"), "{hover}");
+    let def = c.expect("definition", |v| v["id"] == 11);
+    assert_eq!(def["result"]["uri"], URI, "{def}");
+    assert_eq!(def["result"]["range"]["start"]["line"], 2, "{def}");
+    let syms = c.expect("symbols", |v| v["id"] == 12);
+    assert!(
+        syms["result"].as_array().is_some_and(|s| !s.is_empty()),
+        "{syms}"
+    );
+    let comp = c.expect("completion", |v| v["id"] == 13);
+    assert!(comp["result"].is_array(), "{comp}");
+    let toks = c.expect("semantic tokens", |v| v["id"] == 14);
+    let data = toks["result"]["data"].as_array().expect("tokens");
+    assert!(!data.is_empty() && data.len() % 5 == 0, "{toks}");
+    let far = c.expect("hover out of range", |v| v["id"] == 15);
+    assert!(far.get("error").is_none(), "{far}");
+    let bad = c.expect("invalid params", |v| v["id"] == 16);
+    assert_eq!(bad["error"]["code"], -32602, "{bad}");
+    let closed = c.expect("hover of a document that is not open", |v| v["id"] == 17);
+    assert_eq!(closed["result"], Value::Null);
+
     c.send(json!({"id": 3, "method": "shutdown"}));
     c.expect("shutdown result", |v| v["id"] == 3);
     c.send(json!({"method": "exit"}));
