@@ -147,8 +147,6 @@ pub fn adapt_cut(
     let times: Vec<f64> = (0..=steps)
         .map(|i| clock.duration() * i as f64 / steps as f64)
         .collect();
-    let phases: Vec<f64> = times.iter().map(|&t| clock.phase(t)).collect();
-    let states = model.trajectory.states(&weights, &phases);
 
     let place = workpiece_frame(settings) * local_frame(&obs);
     let tilt = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), cut.overrides.tool_tilt);
@@ -156,9 +154,10 @@ pub fn adapt_cut(
     let mut depth = f64::NEG_INFINITY;
     let mut poses = Vec::with_capacity(times.len());
     let mut last_q: Option<UnitQuaternion<f64>> = None;
-    for t in 0..times.len() {
-        let y: Vec<f64> = (0..6).map(|d| states[(t, d)]).collect();
-        let mut local = state_to_pose(&y);
+    let mut eval = StateEval::new(model);
+    for &t in &times {
+        let y = eval.state(&weights, clock.phase(t));
+        let mut local = state_to_pose(y);
         local.translation.z += offset;
         local.rotation *= tilt;
         depth = depth.max(-local.translation.z);
@@ -173,7 +172,7 @@ pub fn adapt_cut(
         last_q = Some(q);
         poses.push(Pose::new(world.translation.vector, q));
     }
-    let deviation = deviation(model, &weights, c.cut_start, c.cut_end, &obs);
+    let deviation = deviation(&mut eval, model, &weights, c.cut_start, c.cut_end, &obs);
     Ok(AdaptedCut {
         index,
         recognition,
@@ -196,15 +195,72 @@ pub fn adapt_cut(
     })
 }
 
+/// Evaluates mean states `Phi(z) w` one phase at a time without allocating: the
+/// unnormalised basis row by [`crate::promp::Basis::gaussians_into`], one dot product
+/// per DoF, times the reciprocal of the normaliser.
+struct StateEval<'a> {
+    model: &'a SkillModel,
+    phi: Vec<f64>,
+    state: Vec<f64>,
+}
+
+impl<'a> StateEval<'a> {
+    fn new(model: &'a SkillModel) -> Self {
+        let t = &model.trajectory;
+        StateEval {
+            model,
+            phi: vec![0.0; t.basis.len()],
+            state: vec![0.0; t.dofs.max(6)],
+        }
+    }
+
+    /// The state at phase `z` (the first `D` entries).
+    fn state(&mut self, w: &DVector<f64>, z: f64) -> &[f64] {
+        let t = &self.model.trajectory;
+        let l = t.basis.len();
+        let inv = 1.0 / t.basis.gaussians_into(z, &mut self.phi);
+        for (d, s) in self.state.iter_mut().take(t.dofs).enumerate() {
+            *s = dot(&self.phi, &w.as_slice()[d * l..(d + 1) * l]) * inv;
+        }
+        &self.state
+    }
+}
+
+/// A dot product with four partial sums (vectorises; the order differs from a strict
+/// left-to-right sum only in the last bits).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for i in 0..4 {
+            acc[i] += x[i] * y[i];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
+}
+
 /// Largest distance in the local board plane between the adapted path at the
 /// observation phases and the observed (drawn) points.
-fn deviation(model: &SkillModel, w: &DVector<f64>, z_s: f64, z_e: f64, obs: &Observations) -> f64 {
-    let phases: Vec<f64> = obs.phase.iter().map(|z| z_s + z * (z_e - z_s)).collect();
-    let states = model.trajectory.states(w, &phases);
+fn deviation(
+    eval: &mut StateEval,
+    model: &SkillModel,
+    w: &DVector<f64>,
+    z_s: f64,
+    z_e: f64,
+    obs: &Observations,
+) -> f64 {
     let [dx, dy] = model.observed_dofs;
-    obs.local
+    obs.phase
         .iter()
-        .enumerate()
-        .map(|(t, p)| ((states[(t, dx)] - p.x).powi(2) + (states[(t, dy)] - p.y).powi(2)).sqrt())
+        .zip(&obs.local)
+        .map(|(z, p)| {
+            let y = eval.state(w, z_s + z * (z_e - z_s));
+            ((y[dx] - p.x).powi(2) + (y[dy] - p.y).powi(2)).sqrt()
+        })
         .fold(0.0, f64::max)
 }

@@ -108,14 +108,26 @@ pub fn resolve_library(
 
 /// Adapts every cut of a drawing (recognition, conditioning, timing, adjustments,
 /// placement) without joining them: the stage `carvec explain` and the language server
-/// stop at. Returns the cuts that adapted, in program order, and the diagnostics: W0701
+/// stop at. The cuts adapt in parallel; the result is the same for any number of threads.
+/// Returns the cuts that adapted, in program order, and the diagnostics: W0701
 /// for an out-of-distribution cut, E0701 for an unknown `skill`, E0702 for a cut the
 /// math cannot adapt.
 pub fn adapt_all(drawing: &Drawing, model: &SkillModel) -> (Vec<AdaptedCut>, Vec<Diagnostic>) {
+    use rayon::prelude::*;
+    // Cuts adapt independently (the model's precomputation cache is shared): in
+    // parallel, collected in program order, so the result does not depend on the thread
+    // count.
+    let results: Vec<Result<AdaptedCut, AdaptError>> = drawing
+        .cuts
+        .par_iter()
+        .enumerate()
+        .with_min_len(16)
+        .map(|(i, cut)| adapt_cut(cut, i, &drawing.settings, model))
+        .collect();
     let mut diags = Vec::new();
     let mut cuts = Vec::with_capacity(drawing.cuts.len());
-    for (i, cut) in drawing.cuts.iter().enumerate() {
-        match adapt_cut(cut, i, &drawing.settings, model) {
+    for (cut, result) in drawing.cuts.iter().zip(results) {
+        match result {
             Ok(a) => {
                 let best = a.recognition.best_score().log_likelihood;
                 if best < ood_threshold(model, a.recognition.best) {

@@ -1,0 +1,105 @@
+//! The compile's costs: per cut of distinct shape (recognition over all components with the
+//! exact joint marginal, conditioning, sampling and placing the adapted path), and whole
+//! programs (parse, evaluate, adapt, travel, checks, `.traj` text) at several sizes.
+//!
+//! Run: `cargo bench --bench compile`; figures in `docs/performance.md`.
+
+use carvec::compile::adapt::adapt_cut;
+use carvec::drawing::Drawing;
+use carvec::eval::evaluate_source;
+use carvec::library::builtin::builtin_model;
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+
+/// A program of `n` distinct cuts: lines of 22–70 mm at headings all round, arcs of
+/// 15–60 mm radius sweeping 60–110° in both directions, none repeated.
+fn distinct_cuts(n: usize) -> Drawing {
+    let mut src = String::from("units mm\nworkpiece surface_z=-18.2 origin=(400, -150) heading=0deg size=(600, 600)\n");
+    for i in 0..n {
+        let x = 40.0 + (i % 20) as f64 * 25.0;
+        let y = 40.0 + (i / 20 % 20) as f64 * 25.0;
+        let f = i as f64 * 0.618_034;
+        let f = f - f.floor();
+        if i % 2 == 0 {
+            let len = 22.0 + 48.0 * f;
+            let h = (i as f64 * 37.0) % 360.0;
+            let (dx, dy) = (len * h.to_radians().cos(), len * h.to_radians().sin());
+            src.push_str(&format!(
+                "cut line from ({x:.3}, {y:.3}) to ({:.3}, {:.3})\n",
+                x + dx,
+                y + dy
+            ));
+        } else {
+            let r = 15.0 + 45.0 * f;
+            let a0 = (i as f64 * 53.0) % 360.0;
+            let sweep = 60.0 + 50.0 * (1.0 - f);
+            let dir = if i % 4 == 1 { "ccw" } else { "cw" };
+            let a1 = if dir == "ccw" { a0 + sweep } else { a0 - sweep };
+            src.push_str(&format!(
+                "cut arc center ({x:.3}, {y:.3}) radius {r:.3} from {a0:.2}deg to {a1:.2}deg {dir}\n"
+            ));
+        }
+    }
+    let ev = evaluate_source("distinct.carve", &src, None);
+    assert!(
+        !ev.diagnostics.iter().any(|d| d.is_error()),
+        "{:?}",
+        ev.diagnostics
+    );
+    ev.drawing.expect("a drawing")
+}
+
+/// CPU time of the calling thread (s): a loaded shared machine inflates it far less than
+/// wall time.
+fn thread_cpu() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `clock_gettime` writes one `timespec` through a valid pointer.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+/// Median over `batches` of the thread CPU time per call of `f` (batches of `n` calls).
+fn cpu_median(batches: usize, n: usize, mut f: impl FnMut(usize)) -> f64 {
+    let mut per: Vec<f64> = (0..batches)
+        .map(|_| {
+            let t0 = thread_cpu();
+            for i in 0..n {
+                f(i);
+            }
+            (thread_cpu() - t0) / n as f64
+        })
+        .collect();
+    per.sort_by(f64::total_cmp);
+    per[batches / 2]
+}
+
+fn per_cut(c: &mut Criterion) {
+    let model = builtin_model();
+    let d = distinct_cuts(512);
+    // Warm the precomputation cache (it depends only on component, m and purpose).
+    for (i, cut) in d.cuts.iter().enumerate().take(8) {
+        adapt_cut(cut, i, &d.settings, model).unwrap();
+    }
+    let cpu = cpu_median(15, d.cuts.len(), |k| {
+        black_box(adapt_cut(&d.cuts[k], k, &d.settings, model).unwrap());
+    });
+    eprintln!(
+        "per cut of distinct shape, thread CPU time: {:.2} µs (median of 15 passes over {} cuts)",
+        cpu * 1e6,
+        d.cuts.len()
+    );
+    let mut i = 0;
+    c.bench_function("per_cut/distinct_shapes", |b| {
+        b.iter(|| {
+            let k = i % d.cuts.len();
+            i += 1;
+            black_box(adapt_cut(black_box(&d.cuts[k]), k, &d.settings, model).unwrap())
+        })
+    });
+}
+
+criterion_group!(benches, per_cut);
+criterion_main!(benches);
