@@ -14,7 +14,9 @@ use std::hint::black_box;
 /// A program of `n` distinct cuts: lines of 22–70 mm at headings all round, arcs of
 /// 15–60 mm radius sweeping 60–110° in both directions, none repeated.
 fn distinct_cuts(n: usize) -> Drawing {
-    let mut src = String::from("units mm\nworkpiece surface_z=-18.2 origin=(400, -150) heading=0deg size=(600, 600)\n");
+    let mut src = String::from(
+        "units mm\nworkpiece surface_z=-18.2 origin=(400, -150) heading=0deg size=(600, 600)\n",
+    );
     for i in 0..n {
         let x = 40.0 + (i % 20) as f64 * 25.0;
         let y = 40.0 + (i / 20 % 20) as f64 * 25.0;

@@ -150,3 +150,71 @@ fn drawn_layout_embeds_phases_in_the_cut() {
     assert!((obs.phases[2] - 0.5).abs() < 1e-15);
     assert!((obs.noise[0] - 1e-6).abs() < 1e-20);
 }
+
+/// The compile's conditioning gain for a fixed component and sample count depends only on
+/// the phases (the component's cutting segment and the count), never on the drawing: two
+/// different drawings get the very same gain, equal to the dense batch gain built from the
+/// phases alone; other phases give another gain.
+#[test]
+fn conditioning_gain_depends_only_on_the_phases() {
+    use carvec::compile::adapt::adapt_cut;
+    use carvec::eval::evaluate_source;
+    use carvec::library::builtin::builtin_model;
+    use carvec::skills::Purpose;
+
+    let src = "units mm\nworkpiece surface_z=-18.2 origin=(480, -90) heading=30deg\n\
+               cut line from (0, 0) to (55, 12) with skill=straight_long, samples=40\n\
+               cut arc center (50, 50) radius 35 from 200deg to 120deg cw with skill=straight_long, samples=40\n\
+               cut line from (0, 30) to (60, 30) with skill=straight_long, samples=41\n";
+    let ev = evaluate_source("gain.carve", src, None);
+    assert!(ev.diagnostics.is_empty(), "{:?}", ev.diagnostics);
+    let d = ev.drawing.unwrap();
+    let model = builtin_model();
+    let a: Vec<_> = (0..3)
+        .map(|i| adapt_cut(&d.cuts[i], i, &d.settings, model).unwrap())
+        .collect();
+    assert_eq!(a[0].component, a[1].component);
+    // Different drawings, different posterior means …
+    assert!((&a[0].weights - &a[1].weights).amax() > 1e-3);
+    // … and bitwise the same gain and posterior covariance.
+    let (g0, g1) = (a[0].conditioning.gain(), a[1].conditioning.gain());
+    assert_eq!(g0, g1);
+    assert_eq!(
+        a[0].conditioning.posterior_cov(),
+        a[1].conditioning.posterior_cov()
+    );
+    // The gain is the dense batch gain K = Sigma H^T (H Sigma H^T + Sigma_O)^-1 of the
+    // embedded phases alone, no drawing involved.
+    let k = a[0].component;
+    let sigma = model.library.noise.conditioning;
+    let obs = Observed {
+        dofs: model.observed_dofs.to_vec(),
+        phases: model.embedded_phases(k, 40),
+        noise: vec![sigma * sigma; 2],
+    };
+    let h = observation_matrix(&model.trajectory, &obs);
+    let cov = &model.components[k].cov;
+    let s = &h * cov * h.transpose()
+        + DMatrix::from_diagonal(&DVector::from_element(obs.len(), sigma * sigma));
+    let dense = cov * h.transpose() * s.cholesky().unwrap().inverse();
+    let scale = dense.amax();
+    assert!(
+        (&g0 - &dense).amax() < 1e-9 * scale,
+        "{} vs scale {scale}",
+        (&g0 - &dense).amax()
+    );
+    // The cache hands the same precomputation for the same (component, count, purpose).
+    let cached = model.precomputed(k, 40, Purpose::Conditioning).unwrap();
+    assert!(std::sync::Arc::ptr_eq(&cached, &a[0].conditioning));
+    // Other phases (41 samples, and 40 samples at shifted phases): another gain.
+    let g2 = a[2].conditioning.gain();
+    assert_ne!(g2.shape(), g0.shape());
+    let mut shifted = obs.clone();
+    for z in &mut shifted.phases {
+        *z += 0.01;
+    }
+    let other = Precomputed::new(&model.trajectory, &model.components[k], &shifted)
+        .unwrap()
+        .gain();
+    assert!((&other - &g0).amax() > 1e-3 * scale);
+}

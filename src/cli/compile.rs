@@ -8,6 +8,7 @@
 
 use crate::cli::check::{load, print_diagnostics, MessageFormat};
 use crate::compile::program::{compile, CompileOptions, DEFAULT_PERIOD};
+use crate::compile::stream::{compile_to_file, Outcome};
 use crate::motion::format::{Format, Program};
 use clap::Args;
 use std::path::PathBuf;
@@ -72,16 +73,40 @@ pub fn run(args: CompileArgs) -> ExitCode {
         period: 1.0 / args.rate,
         source: file.display().to_string(),
     };
+    if format.streams() {
+        let (outcome, diags) = compile_to_file(&drawing, &opts, format, output);
+        ev.diagnostics.extend(diags);
+        print_diagnostics(&ev, args.message_format);
+        return match outcome {
+            Outcome::Written(w) => {
+                if args.message_format == MessageFormat::Human {
+                    eprintln!(
+                        "{}: {} cuts, {:.1} s, {} samples at {} Hz -> {}",
+                        file.display(),
+                        w.cuts,
+                        w.duration,
+                        w.samples,
+                        args.rate,
+                        output.display()
+                    );
+                }
+                ExitCode::SUCCESS
+            }
+            Outcome::Stopped => {
+                no_cuts_note(&drawing, file);
+                ExitCode::from(1)
+            }
+            Outcome::Io(e) => {
+                eprintln!("error: cannot write `{}`: {e}", output.display());
+                ExitCode::from(2)
+            }
+        };
+    }
     let (compiled, diags) = compile(&drawing, &opts);
     ev.diagnostics.extend(diags);
     print_diagnostics(&ev, args.message_format);
     let Some(compiled) = compiled else {
-        if drawing.cuts.is_empty() {
-            eprintln!(
-                "error: `{}` has no cuts: nothing to compile",
-                file.display()
-            );
-        }
+        no_cuts_note(&drawing, file);
         return ExitCode::from(1);
     };
     let program = Program {
@@ -105,4 +130,13 @@ pub fn run(args: CompileArgs) -> ExitCode {
         );
     }
     ExitCode::SUCCESS
+}
+
+fn no_cuts_note(drawing: &crate::drawing::Drawing, file: &std::path::Path) {
+    if drawing.cuts.is_empty() {
+        eprintln!(
+            "error: `{}` has no cuts: nothing to compile",
+            file.display()
+        );
+    }
 }

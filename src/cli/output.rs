@@ -12,6 +12,32 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     };
     let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
     tmp.write_all(bytes)?;
+    finish(tmp, path)
+}
+
+/// Writes to `path` atomically through `write`, which gets a buffered writer on a
+/// temporary file in the same directory; the file is renamed over `path` only when `write`
+/// succeeds, so an error (or a caller that decides not to keep the output) leaves an
+/// existing file untouched and no stray file behind.
+pub fn write_atomic_with<F>(path: &Path, write: F) -> std::io::Result<()>
+where
+    F: FnOnce(&mut std::io::BufWriter<&std::fs::File>) -> std::io::Result<()>,
+{
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let tmp = tempfile::NamedTempFile::new_in(dir)?;
+    {
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file());
+        write(&mut w)?;
+        w.flush()?;
+    }
+    finish(tmp, path)
+}
+
+/// Permissions, sync and rename of a written temporary file.
+fn finish(tmp: tempfile::NamedTempFile, path: &Path) -> std::io::Result<()> {
     // A temporary file is private (0600); the output gets the permissions of the file
     // it replaces, or ordinary ones (0644 before the umask) when it is new.
     match std::fs::metadata(path) {

@@ -4,10 +4,12 @@
 //! the skill library; [`crate::motion`] joins the paths with travel moves, samples and
 //! checks them, and writes the output; [`checks`] turns the check issues into
 //! diagnostics, one stable code per kind. [`explain`] describes the adapted cuts for
-//! `carvec explain`.
+//! `carvec explain`. [`stream`] compiles straight into a line-format file block by block
+//! (bounded memory for programs of any length).
 
 pub mod adapt;
 pub mod checks;
 pub mod explain;
 pub mod program;
+pub mod stream;
 pub mod timing;

@@ -23,7 +23,8 @@ use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 
 pub use check::{check, Issue, IssueKind, Location, Thresholds};
-pub use travel::{build, MotionConfig};
+pub use sample::{Hemisphere, Plan};
+pub use travel::{build, plan, MotionConfig};
 
 /// A TCP pose in the robot base frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -266,12 +267,15 @@ pub enum MotionError {
         reason: String,
     },
     /// The program would need more samples than [`travel::MAX_SAMPLES`].
-    #[error("the program lasts {duration:.1} s and would need {samples} samples, more than the {max} allowed", max = travel::MAX_SAMPLES)]
+    #[error("the program lasts {duration:.1} s and would need {samples} samples, more than the {max} allowed")]
     TooManySamples {
         /// Samples needed.
         samples: f64,
         /// Duration of the program (s).
         duration: f64,
+        /// The most allowed ([`travel::MAX_SAMPLES`] when held in memory,
+        /// [`travel::MAX_STREAMED_SAMPLES`] when streamed).
+        max: usize,
     },
     /// A motion setting is out of range.
     #[error("invalid motion setting `{name}`: {reason}")]

@@ -68,20 +68,100 @@ impl Piece<'_> {
     }
 }
 
-/// Samples the pieces at `n * period` for `n = 0 ..= round(end / period)`, keeping every
-/// quaternion in the hemisphere of the one before it (the first with `w >= 0`).
-pub(super) fn sample(pieces: &[Piece], end: f64, period: f64, home: Pose) -> Trajectory {
-    use rayon::prelude::*;
-    let n = (end / period).round() as usize;
-    // Sample `i` belongs to the first piece that ends after `i * period` (the last piece
-    // takes the end): evaluated in parallel, collected in order.
-    let mut samples: Vec<Sample> = (0..n + 1)
-        .into_par_iter()
-        .with_min_len(4096)
-        .map(|i| {
+/// A program joined but not yet sampled: its pieces, end time and period. Samples can be
+/// taken in blocks ([`Plan::sample_block`]) so that a long program is checked and written
+/// without holding all its samples ([`super::build`] takes them all at once).
+#[derive(Debug, Clone)]
+pub struct Plan<'a> {
+    pub(super) pieces: Vec<Piece<'a>>,
+    pub(super) end: f64,
+    pub(super) period: f64,
+    pub(super) home: Pose,
+}
+
+impl Plan<'_> {
+    /// The output sample period (s).
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// Number of samples, `round(end / period) + 1`.
+    pub fn len(&self) -> usize {
+        (self.end / self.period).round() as usize + 1
+    }
+
+    /// Always false: a plan has at least its first sample.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Time of the last sample (s).
+    pub fn duration(&self) -> f64 {
+        (self.len() - 1) as f64 * self.period
+    }
+
+    /// The pieces the samples are taken from, in time order.
+    pub fn segments(&self) -> Vec<Segment> {
+        segments(&self.pieces)
+    }
+
+    /// Number of distinct cut indices among the samples.
+    pub fn cut_count(&self) -> usize {
+        // Piece `k` gets the samples `i` with `end(k-1) <= i * period < end(k)` (the last
+        // piece also those after its end); count the cuts of pieces that get one.
+        let n = self.len();
+        let period = self.period;
+        let mut cuts: Vec<usize> = Vec::new();
+        let mut first = 0usize; // first sample index not yet assigned
+        for (k, p) in self.pieces.iter().enumerate() {
+            let next = if k + 1 == self.pieces.len() {
+                n
+            } else {
+                let past = |i: usize| p.end() <= self.slack_time(i);
+                let mut i = ((p.end() / period).ceil().max(0.0) as usize).clamp(first, n);
+                while i > first && past(i - 1) {
+                    i -= 1;
+                }
+                while i < n && !past(i) {
+                    i += 1;
+                }
+                i
+            };
+            if next > first {
+                if let Some(c) = p.cut {
+                    cuts.push(c);
+                }
+            }
+            first = next;
+        }
+        cuts.sort_unstable();
+        cuts.dedup();
+        cuts.len()
+    }
+
+    /// The time sample `i` is assigned to a piece by: its time plus a millionth of the
+    /// period. Sample `i` belongs to the first piece that ends after that (the last piece
+    /// takes the end). Travel is stretched so that each cut starts on the sample grid, so a
+    /// cut's first sample lies on a piece boundary up to rounding; the slack gives it to the
+    /// cut (whose first pose it is) whatever the rounding, instead of to the travel before
+    /// it by the last bit of a sum of durations.
+    fn slack_time(&self, i: usize) -> f64 {
+        i as f64 * self.period + 1e-6 * self.period
+    }
+
+    /// Evaluates samples `range` (indices into `0..len()`) into `out` (cleared first), in
+    /// parallel and in order. Quaternions are as evaluated: [`Hemisphere`] puts them on
+    /// one side.
+    pub fn sample_block(&self, range: std::ops::Range<usize>, out: &mut Vec<Sample>) {
+        use rayon::prelude::*;
+        let pieces = &self.pieces;
+        let period = self.period;
+        out.clear();
+        out.par_extend(range.into_par_iter().with_min_len(4096).map(|i| {
             let t = i as f64 * period;
+            let slack = self.slack_time(i);
             let k = pieces
-                .partition_point(|p| p.end() <= t)
+                .partition_point(|p| p.end() <= slack)
                 .min(pieces.len() - 1);
             let piece = &pieces[k];
             let (pose, kind) = piece.eval(t);
@@ -91,27 +171,60 @@ pub(super) fn sample(pieces: &[Piece], end: f64, period: f64, home: Pose) -> Tra
                 kind,
                 cut: piece.cut,
             }
-        })
-        .collect();
-    let mut prev: Option<UnitQuaternion<f64>> = None;
-    for s in &mut samples {
-        let c = s.pose.orientation.quaternion().coords;
-        let flip = match prev {
-            Some(p) => p.quaternion().coords.dot(&c) < 0.0,
-            None => c.w < 0.0,
-        };
-        if flip {
-            s.pose.orientation = UnitQuaternion::new_unchecked(-s.pose.orientation.into_inner());
-        }
-        prev = Some(s.pose.orientation);
+        }));
     }
-    // The program starts at home: name home with the first sample's quaternion sign.
-    let home = Pose::new(home.position, samples[0].pose.orientation);
+
+    /// The home pose (position from the settings, orientation of the first cut's start);
+    /// [`Hemisphere::home`] gives it the sign the written samples use.
+    pub fn home(&self) -> Pose {
+        self.home
+    }
+}
+
+/// Keeps every quaternion of a sample stream in the hemisphere of the one before it (the
+/// first with `w >= 0`), across blocks.
+#[derive(Debug, Clone, Default)]
+pub struct Hemisphere {
+    prev: Option<UnitQuaternion<f64>>,
+    first: Option<UnitQuaternion<f64>>,
+}
+
+impl Hemisphere {
+    /// Flips the quaternions of the next block of samples where needed.
+    pub fn fix(&mut self, samples: &mut [Sample]) {
+        for s in samples {
+            let c = s.pose.orientation.quaternion().coords;
+            let flip = match self.prev {
+                Some(p) => p.quaternion().coords.dot(&c) < 0.0,
+                None => c.w < 0.0,
+            };
+            if flip {
+                s.pose.orientation =
+                    UnitQuaternion::new_unchecked(-s.pose.orientation.into_inner());
+            }
+            self.prev = Some(s.pose.orientation);
+            self.first.get_or_insert(s.pose.orientation);
+        }
+    }
+
+    /// `home` with the sign of the first sample's quaternion (the program starts there).
+    pub fn home(&self, home: Pose) -> Pose {
+        Pose::new(home.position, self.first.unwrap_or(home.orientation))
+    }
+}
+
+/// Samples the whole plan at `n * period` for `n = 0 ..= round(end / period)`, every
+/// quaternion in the hemisphere of the one before it (the first with `w >= 0`).
+pub(super) fn sample(plan: &Plan) -> Trajectory {
+    let mut samples = Vec::new();
+    plan.sample_block(0..plan.len(), &mut samples);
+    let mut hemisphere = Hemisphere::default();
+    hemisphere.fix(&mut samples);
     Trajectory {
-        period,
+        period: plan.period,
+        home: hemisphere.home(plan.home),
         samples,
-        home,
-        segments: segments(pieces),
+        segments: plan.segments(),
     }
 }
 

@@ -28,7 +28,7 @@
 
 use super::interp::CutInterp;
 use super::quintic::{fit, is_still, rest_to_rest_duration, Bounds, End, Quintic};
-use super::sample::{sample, Body, Piece, Turn};
+use super::sample::{sample, Body, Piece, Plan, Turn};
 use super::{CutPath, MotionError, Pose, SegmentKind, Trajectory};
 use crate::drawing::Settings;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -38,6 +38,9 @@ pub const DEFAULT_PERIOD: f64 = 0.01;
 /// Most samples a trajectory may have (about 2.3 days at 100 Hz, 1.8 GB in memory): a guard against a
 /// program or a `--rate` that would exhaust memory.
 pub const MAX_SAMPLES: usize = 20_000_000;
+/// Most samples a streamed compile may write (sampled, checked and written block by
+/// block, so memory does not grow with it): about 116 days at 100 Hz, 100 GB of `.traj`.
+pub const MAX_STREAMED_SAMPLES: usize = 1_000_000_000;
 /// Default travel acceleration (m/s²).
 pub const DEFAULT_TRAVEL_ACCEL: f64 = 0.5;
 /// Default angular speed of travel moves (rad/s).
@@ -150,9 +153,14 @@ struct State {
     w: Vector3<f64>,
 }
 
-/// Builds the whole program: home approach, cuts joined by travel, return home, sampled
-/// at `config.period`. Cuts are taken in the order given.
-pub fn build(cuts: &[CutPath], config: &MotionConfig) -> Result<Trajectory, MotionError> {
+/// Joins the whole program without sampling it: home approach, cuts joined by travel,
+/// return home. Cuts are taken in the order given; a program of `max_samples` samples or
+/// more at `config.period` is an error.
+pub fn plan<'a>(
+    cuts: &'a [CutPath],
+    config: &MotionConfig,
+    max_samples: usize,
+) -> Result<Plan<'a>, MotionError> {
     config.validate()?;
     for c in cuts {
         c.validate()?;
@@ -229,18 +237,25 @@ pub fn build(cuts: &[CutPath], config: &MotionConfig) -> Result<Trajectory, Moti
         None,
     );
     let count = (t / config.period).round();
-    if count.is_nan() || count >= MAX_SAMPLES as f64 {
+    if count.is_nan() || count >= max_samples as f64 {
         return Err(MotionError::TooManySamples {
             samples: count,
             duration: t,
+            max: max_samples,
         });
     }
-    Ok(sample(
-        &pieces,
-        t,
-        config.period,
-        Pose::new(home_pos, q_home),
-    ))
+    Ok(Plan {
+        pieces,
+        end: t,
+        period: config.period,
+        home: Pose::new(home_pos, q_home),
+    })
+}
+
+/// Builds the whole program: home approach, cuts joined by travel, return home, sampled
+/// at the output period. At most [`MAX_SAMPLES`] samples (they are all held in memory).
+pub fn build(cuts: &[CutPath], config: &MotionConfig) -> Result<Trajectory, MotionError> {
+    Ok(sample(&plan(cuts, config, MAX_SAMPLES)?))
 }
 
 /// Where a lift from a cut's end (`sign = 1`) comes to rest, or a descent onto a cut's

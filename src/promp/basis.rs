@@ -212,7 +212,12 @@ mod tests {
 
     #[test]
     fn fast_rows_match_eval() {
-        for (count, width) in [(20, Basis::default_width(20)), (5, 0.02), (12, 0.001), (1, 0.3)] {
+        for (count, width) in [
+            (20, Basis::default_width(20)),
+            (5, 0.02),
+            (12, 0.001),
+            (1, 0.3),
+        ] {
             let b = Basis::new(count, width);
             let mut fast = vec![0.0; count];
             for i in 0..=1000 {
@@ -223,7 +228,10 @@ mod tests {
                     // Absolute error at rounding level; relative error small even
                     // for the tiny values far from the nearest centre.
                     let err = (f - x).abs();
-                    assert!(err <= 1e-14 && err <= 1e-10 * x + 1e-300, "L={count} z={z}: {f} vs {x}");
+                    assert!(
+                        err <= 1e-14 && err <= 1e-10 * x + 1e-300,
+                        "L={count} z={z}: {f} vs {x}"
+                    );
                 }
             }
         }

@@ -141,28 +141,25 @@ fn par_ranges<T: Send>(len: usize, f: impl Fn(std::ops::Range<usize>) -> Vec<T> 
     parts.into_iter().flatten().collect()
 }
 
-/// The location of each sample, tracking the last cut seen for travel and the return.
-fn locations(samples: &[Sample]) -> Vec<Location> {
-    let mut last_cut = None;
-    samples
-        .iter()
-        .map(|s| {
-            let loc = match (s.kind, s.cut) {
-                (k, Some(c)) if k.is_cut_path() => Location::Cut { cut: c },
-                (k, None) if k.is_cut_path() => Location::Travel {
-                    from: last_cut,
-                    to: None,
-                },
-                (SegmentKind::Travel, to) => Location::Travel { from: last_cut, to },
-                (_, Some(to)) => Location::HomeApproach { to: Some(to) },
-                _ => Location::HomeReturn { from: last_cut },
-            };
-            if s.kind.is_cut_path() && s.cut.is_some() {
-                last_cut = s.cut;
-            }
-            loc
-        })
-        .collect()
+/// The location of a sample, given the last cut seen before it (updated).
+fn location(s: &Sample, last_cut: &mut Option<usize>) -> Location {
+    let loc = match (s.kind, s.cut) {
+        (k, Some(c)) if k.is_cut_path() => Location::Cut { cut: c },
+        (k, None) if k.is_cut_path() => Location::Travel {
+            from: *last_cut,
+            to: None,
+        },
+        (SegmentKind::Travel, to) => Location::Travel {
+            from: *last_cut,
+            to,
+        },
+        (_, Some(to)) => Location::HomeApproach { to: Some(to) },
+        _ => Location::HomeReturn { from: *last_cut },
+    };
+    if s.kind.is_cut_path() && s.cut.is_some() {
+        *last_cut = s.cut;
+    }
+    loc
 }
 
 fn finite(s: &Sample) -> bool {
@@ -190,171 +187,294 @@ fn side_tilt(s: &Sample) -> f64 {
 /// Linear velocity, angular velocity and the interval they were taken over.
 type Rates = (Vector3<f64>, Vector3<f64>, f64);
 
+/// Samples the checks take at a time: [`check`] feeds a whole trajectory in blocks of
+/// this size and a streamed compile feeds the blocks it samples, so both find the same
+/// issues.
+pub const BLOCK: usize = 65_536;
+
 /// Checks a trajectory and returns its issues, ordered by first sample and kind.
 pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
-    let samples = &traj.samples;
-    let len = samples.len();
-    let loc = locations(samples);
-    let period_ok = traj.period.is_finite() && traj.period > 0.0;
-    let finding = |kind, sample, t, value, limit| Finding {
-        kind,
-        sample,
-        t,
-        value,
-        limit,
-    };
-    // Per-sample checks; a sample is sound when it is finite with a unit quaternion.
-    let sound: Vec<bool> = par_ranges(len, |r| {
-        r.map(|n| finite(&samples[n]) && unit(&samples[n], th))
-            .collect()
-    });
-    let per_sample = par_ranges(len, |r| {
-        let mut out = Vec::new();
-        for n in r {
-            let s = &samples[n];
-            let t = s.t;
-            if period_ok {
-                let off = (s.t - n as f64 * traj.period).abs();
-                if off.is_nan() || off > th.time_tolerance {
-                    out.push(finding(IssueKind::Timing, n, t, s.t, traj.period));
-                }
-            } else if n == 0 {
-                out.push(finding(IssueKind::Timing, n, t, traj.period, traj.period));
-            }
-            if !finite(s) {
-                out.push(finding(IssueKind::NonFinite, n, t, f64::NAN, 0.0));
-                continue;
-            }
-            let norm = s.pose.orientation.quaternion().norm();
-            if !unit(s, th) {
-                out.push(finding(IssueKind::NonUnitQuaternion, n, t, norm, 1.0));
-            }
-            let height = s.pose.position.z - th.surface_z;
-            if s.kind.is_cut_path() {
-                if -height > th.max_depth + 1e-9 {
-                    out.push(finding(IssueKind::TooDeep, n, t, -height, th.max_depth));
-                }
-                let lean = side_tilt(s);
-                if lean > th.max_side_tilt {
-                    let limit = th.max_side_tilt;
-                    out.push(finding(IssueKind::SideTilt, n, t, lean, limit));
-                }
-            } else if height < th.clearance - 1e-9 {
-                out.push(finding(
-                    IssueKind::TravelThroughBoard,
-                    n,
-                    t,
-                    height,
-                    th.clearance,
-                ));
-            }
+    let mut checker = Checker::new(th, traj.period);
+    for block in traj.samples.chunks(BLOCK) {
+        checker.feed(block);
+    }
+    checker.finish()
+}
+
+/// The last sample fed, carried to the next block.
+#[derive(Debug, Clone, Copy)]
+struct Carry {
+    sample: Sample,
+    location: Location,
+    sound: bool,
+    /// Rates of the pair ending at this sample.
+    vel: Option<Rates>,
+}
+
+/// The checks over a stream of samples fed in order, block by block ([`Checker::feed`]);
+/// [`Checker::finish`] returns the issues. Memory stays bounded by the block size.
+pub struct Checker<'a> {
+    th: &'a Thresholds,
+    period: f64,
+    period_ok: bool,
+    /// Global index of the next sample.
+    next: usize,
+    last_cut: Option<usize>,
+    carry: Option<Carry>,
+    /// The first sample's time and location, and the rates of the first pair.
+    first: Option<(f64, Location)>,
+    first_vel: Option<Rates>,
+    collector: Collector,
+}
+
+impl<'a> Checker<'a> {
+    /// A checker for samples at `period` held to `th`.
+    pub fn new(th: &'a Thresholds, period: f64) -> Self {
+        Checker {
+            th,
+            period,
+            period_ok: period.is_finite() && period > 0.0,
+            next: 0,
+            last_cut: None,
+            carry: None,
+            first: None,
+            first_vel: None,
+            collector: Collector::default(),
         }
-        out
-    });
-    // Differences between consecutive sound samples: (findings, velocities) per pair.
-    let pairs: Vec<(Option<Rates>, Vec<Finding>)> = par_ranges(len, |r| {
-        r.map(|n| {
+    }
+
+    /// Checks the next block of samples (the samples following those fed before).
+    pub fn feed(&mut self, block: &[Sample]) {
+        let len = block.len();
+        if len == 0 {
+            return;
+        }
+        let th = self.th;
+        let (period, period_ok) = (self.period, self.period_ok);
+        let base = self.next;
+        let loc: Vec<Location> = block
+            .iter()
+            .map(|s| location(s, &mut self.last_cut))
+            .collect();
+        if self.first.is_none() {
+            self.first = Some((block[0].t, loc[0]));
+        }
+        let finding = |kind, sample, t, value, limit| Finding {
+            kind,
+            sample,
+            t,
+            value,
+            limit,
+        };
+        // Per-sample checks; a sample is sound when it is finite with a unit quaternion.
+        let sound: Vec<bool> = par_ranges(len, |r| {
+            r.map(|i| finite(&block[i]) && unit(&block[i], th))
+                .collect()
+        });
+        let per_sample = par_ranges(len, |r| {
             let mut out = Vec::new();
-            if n == 0 || !(sound[n - 1] && sound[n]) {
-                return (None, out);
-            }
-            let (a, b) = (&samples[n - 1], &samples[n]);
-            let t = b.t;
-            let dot = a.pose.orientation.coords.dot(&b.pose.orientation.coords);
-            if dot < 0.0 {
-                out.push(finding(IssueKind::QuaternionSignFlip, n, t, dot, 0.0));
-            }
-            let step = (b.pose.position - a.pose.position).norm();
-            if step > th.max_step {
-                out.push(finding(IssueKind::PositionJump, n, t, step, th.max_step));
-            }
-            let rotation = rotation_vector(&(b.pose.orientation * a.pose.orientation.inverse()));
-            let turn = rotation.norm();
-            if turn > th.max_step_angle {
-                out.push(finding(
-                    IssueKind::OrientationJump,
-                    n,
-                    t,
-                    turn,
-                    th.max_step_angle,
-                ));
-            }
-            let dt = b.t - a.t;
-            if dt.is_nan() || dt <= 0.0 {
+            for i in r {
+                let n = base + i;
+                let s = &block[i];
+                let t = s.t;
                 if period_ok {
-                    out.push(finding(IssueKind::Timing, n, t, b.t, traj.period));
+                    let off = (s.t - n as f64 * period).abs();
+                    if off.is_nan() || off > th.time_tolerance {
+                        out.push(finding(IssueKind::Timing, n, t, s.t, period));
+                    }
+                } else if n == 0 {
+                    out.push(finding(IssueKind::Timing, n, t, period, period));
                 }
-                return (None, out);
-            }
-            let v = (b.pose.position - a.pose.position) / dt;
-            // World-frame angular velocity (rad/s).
-            let w = rotation / dt;
-            if v.norm() > th.max_speed {
-                out.push(finding(IssueKind::Speed, n, t, v.norm(), th.max_speed));
-            }
-            if w.norm() > th.max_angular_speed {
-                out.push(finding(
-                    IssueKind::AngularSpeed,
-                    n,
-                    t,
-                    w.norm(),
-                    th.max_angular_speed,
-                ));
-            }
-            (Some((v, w, dt)), out)
-        })
-        .collect()
-    });
-    let vel: Vec<Option<Rates>> = pairs.iter().map(|p| p.0).collect();
-    let accels = par_ranges(len, |r| {
-        let mut out = Vec::new();
-        for n in r {
-            let (Some((v0, w0, d0)), Some(&Some((v1, w1, d1)))) = (vel[n], vel.get(n + 1)) else {
-                continue;
-            };
-            let h = 0.5 * (d0 + d1);
-            let (acc, alpha) = ((v1 - v0).norm() / h, (w1 - w0).norm() / h);
-            let t = samples[n].t;
-            if acc > th.max_accel {
-                out.push(finding(IssueKind::Acceleration, n, t, acc, th.max_accel));
-            }
-            if alpha > th.max_angular_accel {
-                out.push(finding(
-                    IssueKind::AngularAcceleration,
-                    n,
-                    t,
-                    alpha,
-                    th.max_angular_accel,
-                ));
-            }
-        }
-        out
-    });
-    let mut c = Collector::default();
-    let pair_findings = pairs.iter().flat_map(|p| p.1.iter().copied());
-    for f in per_sample.into_iter().chain(pair_findings).chain(accels) {
-        c.add(f, loc[f.sample]);
-    }
-    // Rest at both ends.
-    if len >= 2 {
-        for (i, k) in [(1, 0), (len - 1, len - 1)] {
-            if let Some((v, _, _)) = vel[i] {
-                if v.norm() > th.rest_speed {
-                    c.add(
-                        finding(
-                            IssueKind::NotAtRest,
-                            k,
-                            samples[k].t,
-                            v.norm(),
-                            th.rest_speed,
-                        ),
-                        loc[k],
-                    );
+                if !finite(s) {
+                    out.push(finding(IssueKind::NonFinite, n, t, f64::NAN, 0.0));
+                    continue;
+                }
+                let norm = s.pose.orientation.quaternion().norm();
+                if !unit(s, th) {
+                    out.push(finding(IssueKind::NonUnitQuaternion, n, t, norm, 1.0));
+                }
+                let height = s.pose.position.z - th.surface_z;
+                if s.kind.is_cut_path() {
+                    if -height > th.max_depth + 1e-9 {
+                        out.push(finding(IssueKind::TooDeep, n, t, -height, th.max_depth));
+                    }
+                    let lean = side_tilt(s);
+                    if lean > th.max_side_tilt {
+                        let limit = th.max_side_tilt;
+                        out.push(finding(IssueKind::SideTilt, n, t, lean, limit));
+                    }
+                } else if height < th.clearance - 1e-9 {
+                    out.push(finding(
+                        IssueKind::TravelThroughBoard,
+                        n,
+                        t,
+                        height,
+                        th.clearance,
+                    ));
                 }
             }
+            out
+        });
+        let carry = self.carry;
+        // The sample before block index `i` and whether it is sound.
+        let before = |i: usize| -> Option<(&Sample, bool)> {
+            if i > 0 {
+                Some((&block[i - 1], sound[i - 1]))
+            } else {
+                carry.as_ref().map(|c| (&c.sample, c.sound))
+            }
+        };
+        // Differences between consecutive sound samples: (findings, velocities) per pair.
+        let pairs: Vec<(Option<Rates>, Vec<Finding>)> = par_ranges(len, |r| {
+            r.map(|i| {
+                let mut out = Vec::new();
+                let n = base + i;
+                let Some((a, a_sound)) = before(i) else {
+                    return (None, out);
+                };
+                if !(a_sound && sound[i]) {
+                    return (None, out);
+                }
+                let b = &block[i];
+                let t = b.t;
+                let dot = a.pose.orientation.coords.dot(&b.pose.orientation.coords);
+                if dot < 0.0 {
+                    out.push(finding(IssueKind::QuaternionSignFlip, n, t, dot, 0.0));
+                }
+                let step = (b.pose.position - a.pose.position).norm();
+                if step > th.max_step {
+                    out.push(finding(IssueKind::PositionJump, n, t, step, th.max_step));
+                }
+                let rotation =
+                    rotation_vector(&(b.pose.orientation * a.pose.orientation.inverse()));
+                let turn = rotation.norm();
+                if turn > th.max_step_angle {
+                    out.push(finding(
+                        IssueKind::OrientationJump,
+                        n,
+                        t,
+                        turn,
+                        th.max_step_angle,
+                    ));
+                }
+                let dt = b.t - a.t;
+                if dt.is_nan() || dt <= 0.0 {
+                    if period_ok {
+                        out.push(finding(IssueKind::Timing, n, t, b.t, period));
+                    }
+                    return (None, out);
+                }
+                let v = (b.pose.position - a.pose.position) / dt;
+                // World-frame angular velocity (rad/s).
+                let w = rotation / dt;
+                if v.norm() > th.max_speed {
+                    out.push(finding(IssueKind::Speed, n, t, v.norm(), th.max_speed));
+                }
+                if w.norm() > th.max_angular_speed {
+                    out.push(finding(
+                        IssueKind::AngularSpeed,
+                        n,
+                        t,
+                        w.norm(),
+                        th.max_angular_speed,
+                    ));
+                }
+                (Some((v, w, dt)), out)
+            })
+            .collect()
+        });
+        // Accelerations at sample `n` need the rates of the pairs ending at `n` and
+        // `n + 1`: for the carried sample (`j = 0`) and every block sample but the last.
+        let vel = |j: usize| -> Option<Rates> {
+            if j == 0 {
+                carry.and_then(|c| c.vel)
+            } else {
+                pairs[j - 1].0
+            }
+        };
+        let accels = par_ranges(len, |r| {
+            let mut out = Vec::new();
+            for j in r {
+                // `j` indexes [carry, block[0], …]: sample `base + j - 1`.
+                let (Some((v0, w0, d0)), Some((v1, w1, d1))) = (vel(j), pairs[j].0) else {
+                    continue;
+                };
+                let h = 0.5 * (d0 + d1);
+                let (acc, alpha) = ((v1 - v0).norm() / h, (w1 - w0).norm() / h);
+                let (n, t) = if j == 0 {
+                    let c = carry.expect("rates at the carried sample");
+                    (base - 1, c.sample.t)
+                } else {
+                    (base + j - 1, block[j - 1].t)
+                };
+                if acc > th.max_accel {
+                    out.push(finding(IssueKind::Acceleration, n, t, acc, th.max_accel));
+                }
+                if alpha > th.max_angular_accel {
+                    out.push(finding(
+                        IssueKind::AngularAcceleration,
+                        n,
+                        t,
+                        alpha,
+                        th.max_angular_accel,
+                    ));
+                }
+            }
+            out
+        });
+        let loc_of = |n: usize| -> Location {
+            if n >= base {
+                loc[n - base]
+            } else {
+                carry.expect("the carried sample").location
+            }
+        };
+        let pair_findings = pairs.iter().flat_map(|p| p.1.iter().copied());
+        for f in per_sample.into_iter().chain(pair_findings).chain(accels) {
+            self.collector.add(f, loc_of(f.sample));
         }
+        if base <= 1 && base + len > 1 {
+            self.first_vel = pairs[1 - base].0;
+        }
+        self.carry = Some(Carry {
+            sample: block[len - 1],
+            location: loc[len - 1],
+            sound: sound[len - 1],
+            vel: pairs[len - 1].0,
+        });
+        self.next = base + len;
     }
-    let mut issues = c.issues;
-    issues.sort_by_key(|i| (i.first_sample, i.kind));
-    issues
+
+    /// The issues of everything fed, ordered by first sample and kind (rest at both ends
+    /// is checked here).
+    pub fn finish(self) -> Vec<Issue> {
+        let mut c = self.collector;
+        let th = self.th;
+        let len = self.next;
+        if let (true, Some((t0, loc0)), Some(last)) = (len >= 2, self.first, self.carry) {
+            let ends = [
+                (self.first_vel, 0, t0, loc0),
+                (last.vel, len - 1, last.sample.t, last.location),
+            ];
+            for (vel, k, t, location) in ends {
+                if let Some((v, _, _)) = vel {
+                    if v.norm() > th.rest_speed {
+                        c.add(
+                            Finding {
+                                kind: IssueKind::NotAtRest,
+                                sample: k,
+                                t,
+                                value: v.norm(),
+                                limit: th.rest_speed,
+                            },
+                            location,
+                        );
+                    }
+                }
+            }
+        }
+        let mut issues = c.issues;
+        issues.sort_by_key(|i| (i.first_sample, i.kind));
+        issues
+    }
 }

@@ -16,7 +16,7 @@ pub const HEADER: &str = "t,x,y,z,qx,qy,qz,qw,kind,cut";
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Csv;
 
-fn row(out: &mut String, s: &Sample) {
+pub(super) fn row(out: &mut String, s: &Sample) {
     push_fixed(out, s.t, DECIMALS_LINEAR);
     for v in s.pose.position.iter() {
         out.push(',');

@@ -139,9 +139,131 @@ impl Format {
         }
     }
 
-    /// Writes `program` to `path` atomically (nothing is left behind on failure).
+    /// Writes `program` to `path` atomically (nothing is left behind on failure). The
+    /// line formats (`.traj`, `.csv`) are written through a [`RowWriter`] without building
+    /// the whole text in memory; the bytes are the same as [`TrajectoryFormat::write`]'s.
     pub fn write_file(self, path: &Path, program: &Program) -> std::io::Result<()> {
-        crate::cli::output::write_atomic(path, self.dialect().write(program).as_bytes())
+        if self == Format::Json {
+            return crate::cli::output::write_atomic(
+                path,
+                self.dialect().write(program).as_bytes(),
+            );
+        }
+        crate::cli::output::write_atomic_with(path, |file| {
+            let traj = program.trajectory;
+            let mut w = RowWriter::new(self, file, &Facts::of(traj), program.meta)?;
+            for block in traj.samples.chunks(ROW_BLOCK) {
+                w.rows(block)?;
+            }
+            w.finish().map(|_| ())
+        })
+    }
+
+    /// True for the formats [`RowWriter`] writes (one line per sample, header first).
+    pub fn streams(self) -> bool {
+        self != Format::Json
+    }
+}
+
+/// Samples formatted per call of [`RowWriter::rows`] by [`Format::write_file`].
+const ROW_BLOCK: usize = 65_536;
+
+/// The header facts of a trajectory, known before its samples are (a streamed compile
+/// takes them from the plan).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Facts {
+    /// Sample period (s).
+    pub period: f64,
+    /// Number of samples.
+    pub samples: usize,
+    /// Time of the last sample (s).
+    pub duration: f64,
+    /// Number of distinct cut indices among the samples.
+    pub cuts: usize,
+    /// The home pose, with the first sample's quaternion sign.
+    pub home: Pose,
+}
+
+impl Facts {
+    /// The facts of a sampled trajectory.
+    pub fn of(traj: &Trajectory) -> Facts {
+        let mut seen: Vec<usize> = traj.samples.iter().filter_map(|s| s.cut).collect();
+        seen.sort_unstable();
+        seen.dedup();
+        Facts {
+            period: traj.period,
+            samples: traj.samples.len(),
+            duration: traj.duration(),
+            cuts: seen.len(),
+            home: traj.home,
+        }
+    }
+}
+
+/// Writes a line format block by block: the header at creation, then the rows of each
+/// block of samples, formatted in parallel chunks into reused buffers and written in
+/// order, so the bytes do not depend on the number of threads or on the block sizes.
+pub struct RowWriter<W: std::io::Write> {
+    out: W,
+    row: fn(&mut String, &Sample),
+    parts: Vec<String>,
+}
+
+/// Samples per formatting chunk of [`RowWriter`] (one rayon task each).
+const ROW_CHUNK: usize = 8192;
+
+impl<W: std::io::Write> RowWriter<W> {
+    /// Starts writing `format` (`.traj` or `.csv`) to `out` with its header.
+    ///
+    /// # Panics
+    /// For [`Format::Json`], which is not a line format.
+    pub fn new(format: Format, mut out: W, facts: &Facts, meta: &Meta) -> std::io::Result<Self> {
+        let row: fn(&mut String, &Sample) = match format {
+            Format::Traj => {
+                out.write_all(traj::header(facts, meta).as_bytes())?;
+                traj::row
+            }
+            Format::Csv => {
+                out.write_all(csv::HEADER.as_bytes())?;
+                out.write_all(b"\n")?;
+                csv::row
+            }
+            Format::Json => panic!("`.json` is not written row by row"),
+        };
+        Ok(RowWriter {
+            out,
+            row,
+            parts: Vec::new(),
+        })
+    }
+
+    /// Writes the rows of the next samples.
+    pub fn rows(&mut self, samples: &[Sample]) -> std::io::Result<()> {
+        use rayon::prelude::*;
+        let chunks = samples.len().div_ceil(ROW_CHUNK);
+        if self.parts.len() < chunks {
+            self.parts.resize_with(chunks, String::new);
+        }
+        let row = self.row;
+        self.parts[..chunks]
+            .par_iter_mut()
+            .zip(samples.par_chunks(ROW_CHUNK))
+            .for_each(|(part, chunk)| {
+                part.clear();
+                for s in chunk {
+                    row(part, s);
+                }
+            });
+        for p in &self.parts[..chunks] {
+            self.out.write_all(p.as_bytes())?;
+        }
+        Ok(())
+    }
+
+    /// Flushes and returns the writer.
+    pub fn finish(mut self) -> std::io::Result<W> {
+        self.out.flush()?;
+        Ok(self.out)
     }
 }
 

@@ -7,8 +7,8 @@
 //! strict ones (evo) read `cut -d' ' -f1-8 file.traj`. See `docs/formats.md`.
 
 use super::{
-    fixed, number, pose_from, push_fixed, push_rows, xyzw, Meta, ParseError, Parsed, Program,
-    ToolInfo, TrajectoryFormat, DECIMALS_LINEAR, DECIMALS_QUAT,
+    fixed, number, pose_from, push_fixed, push_rows, xyzw, Facts, Meta, ParseError, Parsed,
+    Program, ToolInfo, TrajectoryFormat, DECIMALS_LINEAR, DECIMALS_QUAT,
 };
 use crate::motion::{Pose, Sample, SegmentKind};
 use std::collections::BTreeMap;
@@ -81,6 +81,46 @@ pub fn push_sample(out: &mut String, s: &Sample) {
     }
 }
 
+/// One sample line with its newline.
+pub(super) fn row(out: &mut String, s: &Sample) {
+    push_sample(out, s);
+    out.push('\n');
+}
+
+/// The `#` header for a trajectory with these facts.
+pub fn header(facts: &Facts, meta: &Meta) -> String {
+    let f_t_ee: Vec<String> = meta
+        .tool
+        .f_t_ee_column_major()
+        .iter()
+        .map(|v| fixed(*v, DECIMALS_QUAT))
+        .collect();
+    let lines = [
+        MAGIC.to_string(),
+        "# units: m s".to_string(),
+        "# frame: robot base, TCP poses (tool z along the shaft toward the edge, x across the blade)".to_string(),
+        "# quaternion: qx qy qz qw (Hamilton, unit, shortest path between samples)".to_string(),
+        format!("# period: {} s", fixed(facts.period, 9)),
+        format!("# samples: {}", facts.samples),
+        format!("# duration: {} s", fixed(facts.duration, DECIMALS_LINEAR)),
+        format!("# cuts: {}", facts.cuts),
+        format!("# tool: {}", escape(&meta.tool.name)),
+        format!("# flange_to_tcp: {}", pose_text(&meta.tool.flange_to_tcp)),
+        format!("# f_t_ee: {}", f_t_ee.join(" ")),
+        format!("# home: {}", pose_text(&facts.home)),
+        format!("# library: {}", escape(&meta.library)),
+        format!("# source: {}", escape(&meta.source)),
+        format!("# generator: carvec {}", env!("CARGO_PKG_VERSION")),
+        "# columns: t x y z qx qy qz qw kind cut".to_string(),
+    ];
+    let mut out = String::with_capacity(2048);
+    for l in lines {
+        out.push_str(&l);
+        out.push('\n');
+    }
+    out
+}
+
 impl TrajectoryFormat for Traj {
     fn name(&self) -> &'static str {
         "traj"
@@ -92,46 +132,9 @@ impl TrajectoryFormat for Traj {
 
     fn write(&self, program: &Program) -> String {
         let traj = program.trajectory;
-        let meta = program.meta;
-        let mut out = String::with_capacity(120 * traj.samples.len() + 1024);
-        let f_t_ee: Vec<String> = meta
-            .tool
-            .f_t_ee_column_major()
-            .iter()
-            .map(|v| fixed(*v, DECIMALS_QUAT))
-            .collect();
-        let cuts = {
-            let mut seen: Vec<usize> = traj.samples.iter().filter_map(|s| s.cut).collect();
-            seen.sort_unstable();
-            seen.dedup();
-            seen.len()
-        };
-        let lines = [
-            MAGIC.to_string(),
-            "# units: m s".to_string(),
-            "# frame: robot base, TCP poses (tool z along the shaft toward the edge, x across the blade)".to_string(),
-            "# quaternion: qx qy qz qw (Hamilton, unit, shortest path between samples)".to_string(),
-            format!("# period: {} s", fixed(traj.period, 9)),
-            format!("# samples: {}", traj.samples.len()),
-            format!("# duration: {} s", fixed(traj.duration(), DECIMALS_LINEAR)),
-            format!("# cuts: {cuts}"),
-            format!("# tool: {}", escape(&meta.tool.name)),
-            format!("# flange_to_tcp: {}", pose_text(&meta.tool.flange_to_tcp)),
-            format!("# f_t_ee: {}", f_t_ee.join(" ")),
-            format!("# home: {}", pose_text(&traj.home)),
-            format!("# library: {}", escape(&meta.library)),
-            format!("# source: {}", escape(&meta.source)),
-            format!("# generator: carvec {}", env!("CARGO_PKG_VERSION")),
-            "# columns: t x y z qx qy qz qw kind cut".to_string(),
-        ];
-        for l in lines {
-            out.push_str(&l);
-            out.push('\n');
-        }
-        push_rows(&mut out, &traj.samples, |out, s| {
-            push_sample(out, s);
-            out.push('\n');
-        });
+        let mut out = header(&Facts::of(traj), program.meta);
+        out.reserve(120 * traj.samples.len());
+        push_rows(&mut out, &traj.samples, row);
         out
     }
 

@@ -1,0 +1,129 @@
+//! The streamed compile: sample, check and write a line format (`.traj`, `.csv`) block by
+//! block, so that memory does not grow with the length of the program.
+//!
+//! [`super::program::compile`] holds every sample of the trajectory (about 90 bytes each:
+//! 700k for a 1,000-cut panel at 100 Hz, 70 million for 100,000 cuts) and then checks it
+//! and hands it to a writer. This stage instead joins the adapted cuts into a
+//! [`motion::Plan`] and then, for each block of [`BLOCK`] samples: samples it in
+//! parallel, puts its quaternions in one hemisphere, feeds it to the checks
+//! ([`motion::check::Checker`], the same code [`motion::check`] runs, with the same block
+//! boundaries), formats it in parallel chunks and writes it to a temporary file. Only when
+//! the checks found no error is the temporary file renamed over the output: "checks before
+//! anything is written" holds for the output path, and a failed compile leaves an existing
+//! file untouched. The bytes are those of the in-memory compile (tested).
+
+use super::checks;
+use super::program::{adapt_all, resolve_library, CompileOptions};
+use crate::diag::{codes, Diagnostic};
+use crate::drawing::Drawing;
+use crate::motion::check::{Checker, BLOCK};
+use crate::motion::format::{Facts, Format, Meta, RowWriter, ToolInfo};
+use crate::motion::travel::MAX_STREAMED_SAMPLES;
+use crate::motion::{self, CutPath, Hemisphere, MotionConfig, Thresholds};
+use crate::span::Span;
+use std::path::Path;
+
+/// What a streamed compile wrote.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Written {
+    /// Cuts compiled.
+    pub cuts: usize,
+    /// Samples written.
+    pub samples: usize,
+    /// Time of the last sample (s).
+    pub duration: f64,
+}
+
+/// How a streamed compile ended.
+#[derive(Debug)]
+pub enum Outcome {
+    /// The output was written.
+    Written(Written),
+    /// Diagnostics stopped the compile; nothing was written.
+    Stopped,
+    /// Writing failed; nothing was written.
+    Io(std::io::Error),
+}
+
+/// Compiles `drawing` straight into `path` in a line format (`format.streams()`), with
+/// the diagnostics (warnings, or the errors that stopped it).
+pub fn compile_to_file(
+    drawing: &Drawing,
+    opts: &CompileOptions,
+    format: Format,
+    path: &Path,
+) -> (Outcome, Vec<Diagnostic>) {
+    let (choice, library_name) = match resolve_library(drawing) {
+        Ok(c) => c,
+        Err(d) => return (Outcome::Stopped, vec![*d]),
+    };
+    let model = choice.model();
+    let (cuts, mut diags) = adapt_all(drawing, model);
+    if diags.iter().any(Diagnostic::is_error) || drawing.cuts.is_empty() {
+        return (Outcome::Stopped, diags);
+    }
+    // Only the paths are needed from here on.
+    let paths: Vec<CutPath> = cuts.into_iter().map(|c| c.path).collect();
+    let config = MotionConfig::from_settings(&drawing.settings, opts.period);
+    let plan = match motion::plan(&paths, &config, MAX_STREAMED_SAMPLES) {
+        Ok(p) => p,
+        Err(e) => {
+            let span = drawing.cuts.last().map_or(Span::default(), |c| c.span);
+            diags.push(Diagnostic::error(codes::MOTION_FAILED, span, e.to_string()));
+            return (Outcome::Stopped, diags);
+        }
+    };
+    let meta = Meta {
+        tool: ToolInfo::from_tool(&drawing.settings.tool),
+        library: library_name,
+        source: opts.source.clone(),
+    };
+    let thresholds = Thresholds::from_settings(&drawing.settings);
+    let n = plan.len();
+    let mut checker = Checker::new(&thresholds, plan.period());
+    let mut hemisphere = Hemisphere::default();
+    let mut block = Vec::with_capacity(BLOCK.min(n));
+    plan.sample_block(0..BLOCK.min(n), &mut block);
+    hemisphere.fix(&mut block);
+    let facts = Facts {
+        period: plan.period(),
+        samples: n,
+        duration: plan.duration(),
+        cuts: plan.cut_count(),
+        home: hemisphere.home(plan.home()),
+    };
+    let mut check_diags = Vec::new();
+    let result = crate::cli::output::write_atomic_with(path, |file| {
+        let mut w = RowWriter::new(format, file, &facts, &meta)?;
+        let mut start = 0;
+        loop {
+            checker.feed(&block);
+            w.rows(&block)?;
+            start += block.len();
+            if start >= n {
+                break;
+            }
+            plan.sample_block(start..(start + BLOCK).min(n), &mut block);
+            hemisphere.fix(&mut block);
+        }
+        w.finish()?;
+        check_diags = checks::diagnostics(checker.finish(), drawing);
+        if check_diags.iter().any(Diagnostic::is_error) {
+            // Not an I/O failure: abandons the temporary file so the output stays as it was.
+            return Err(std::io::Error::other("the checks failed"));
+        }
+        Ok(())
+    });
+    let stopped = check_diags.iter().any(Diagnostic::is_error);
+    diags.extend(check_diags);
+    let outcome = match result {
+        Ok(()) => Outcome::Written(Written {
+            cuts: paths.len(),
+            samples: n,
+            duration: facts.duration,
+        }),
+        Err(_) if stopped => Outcome::Stopped,
+        Err(e) => Outcome::Io(e),
+    };
+    (outcome, diags)
+}
