@@ -37,8 +37,8 @@ fn vscode_manifest_matches_grammar_and_server() {
     assert_eq!(g["scopeName"], grammar["scopeName"]);
     assert_eq!(g["path"], "./syntaxes/carve.tmLanguage.json");
     json("editors/vscode/language-configuration.json");
-    let offered: Vec<&str> = pkg["contributes"]["configuration"]["properties"]["carvec.motionCheck"]
-        ["enum"]
+    let offered: Vec<&str> = pkg["contributes"]["configuration"]["properties"]
+        ["carvec.motionCheck"]["enum"]
         .as_array()
         .expect("an enum")
         .iter()
@@ -50,5 +50,8 @@ fn vscode_manifest_matches_grammar_and_server() {
         .collect();
     assert_eq!(offered, accepted);
     let client = read("editors/vscode/src/extension.ts");
-    assert!(client.contains("\"lsp\", \"--motion-check\""), "the client starts `carvec lsp`");
+    assert!(
+        client.contains("\"lsp\", \"--motion-check\""),
+        "the client starts `carvec lsp`"
+    );
 }

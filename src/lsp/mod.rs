@@ -8,7 +8,8 @@
 //!   diagnostics), [`uri`] (`file://` URIs and paths), [`features`] (hover, go to
 //!   definition, document symbols, completion, semantic tokens: pure functions of an
 //!   analysis and a byte offset);
-//! - the protocol layer: [`server`] (the message loop and the open documents),
+//! - the protocol layer: [`server`] (the message loop and requests; `sync`: the open
+//!   documents and publishing),
 //!   [`transport`] (framing that survives malformed messages), [`worker`] (analysis
 //!   and motion-check threads where the latest version wins), [`handlers`] (the
 //!   dispatch table of document requests and the capabilities it implies).
@@ -20,6 +21,7 @@ pub mod features;
 pub mod handlers;
 pub mod position;
 pub mod server;
+mod sync;
 pub mod transport;
 pub mod uri;
 pub mod worker;

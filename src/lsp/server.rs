@@ -12,17 +12,15 @@
 //! logged on stderr and answered with `InternalError`.
 
 use super::handlers;
-use super::position::LineIndex;
 use super::transport::{self, frame_message, Incoming};
-use super::uri::uri_path;
-use super::worker::{self, Done, Job, Latest, Work};
+use super::worker::{self, Done, Latest, Work};
 use super::Analysis;
 use crossbeam_channel::{select, Receiver, Sender};
 use lsp_server::{ErrorCode, Message, Notification, Request, RequestId, Response};
 use lsp_types::notification::{self as notif, Notification as _};
 use lsp_types::{
     DidChangeTextDocumentParams, DidCloseTextDocumentParams, DidOpenTextDocumentParams,
-    DidSaveTextDocumentParams, PublishDiagnosticsParams, Uri,
+    DidSaveTextDocumentParams,
 };
 use std::collections::HashMap;
 use std::io::{BufRead, Write};
@@ -61,24 +59,25 @@ impl Default for Options {
 }
 
 /// One open document.
-struct Document {
-    version: i32,
-    text: String,
-    analysis: Option<Arc<Analysis>>,
+pub(super) struct Document {
+    pub(super) version: i32,
+    pub(super) text: String,
+    pub(super) analysis: Option<Arc<Analysis>>,
     /// The version `analysis` is of.
-    analysed: Option<i32>,
-    front: Vec<lsp_types::Diagnostic>,
+    pub(super) analysed: Option<i32>,
+    /// The diagnostics published for `analysed` before the motion check's.
+    pub(super) front: Vec<lsp_types::Diagnostic>,
     /// Requests waiting for the current version's analysis.
-    waiting: Vec<Request>,
+    pub(super) waiting: Vec<Request>,
 }
 
-struct Server {
-    opts: Options,
+pub(super) struct Server {
+    pub(super) opts: Options,
     out: Sender<Vec<u8>>,
-    work: Sender<Work>,
-    latest: Latest,
+    pub(super) work: Sender<Work>,
+    pub(super) latest: Latest,
     /// Open documents by URI (as text: `Uri` hashes by its text anyway).
-    docs: HashMap<String, Document>,
+    pub(super) docs: HashMap<String, Document>,
     shutdown: bool,
 }
 
@@ -127,7 +126,7 @@ pub fn run(
 }
 
 impl Server {
-    fn send(&self, msg: Message) {
+    pub(super) fn send(&self, msg: Message) {
         let _ = self.out.send(frame_message(&msg));
     }
 
@@ -261,7 +260,7 @@ impl Server {
         }
     }
 
-    fn answer(&self, r: Request, analysis: Option<&Analysis>) {
+    pub(super) fn answer(&self, r: Request, analysis: Option<&Analysis>) {
         let Some(handler) = handlers::find(&r.method) else {
             return self.reply_err(r.id, ErrorCode::MethodNotFound, "unknown method");
         };
@@ -305,138 +304,5 @@ impl Server {
             eprintln!("carvec lsp: ignoring `{method}` with bad parameters: {e}");
         }
         None
-    }
-
-    fn opened(&mut self, p: DidOpenTextDocumentParams) {
-        let doc = p.text_document;
-        self.docs.insert(
-            doc.uri.as_str().to_owned(),
-            Document {
-                version: doc.version,
-                text: doc.text,
-                analysis: None,
-                analysed: None,
-                front: Vec::new(),
-                waiting: Vec::new(),
-            },
-        );
-        self.schedule(&doc.uri, self.opts.motion_check != MotionCheck::Off);
-    }
-
-    fn changed(&mut self, p: DidChangeTextDocumentParams) {
-        let Some(doc) = self.docs.get_mut(p.text_document.uri.as_str()) else {
-            return eprintln!("carvec lsp: a change of a document that is not open");
-        };
-        for change in p.content_changes {
-            match change.range {
-                None => doc.text = change.text,
-                Some(range) => {
-                    let ix = LineIndex::new(&doc.text);
-                    let (start, end) = (ix.offset(range.start), ix.offset(range.end));
-                    doc.text.replace_range(start..end.max(start), &change.text);
-                }
-            }
-        }
-        doc.version = p.text_document.version;
-        self.schedule(
-            &p.text_document.uri,
-            self.opts.motion_check == MotionCheck::OnChange,
-        );
-    }
-
-    fn saved(&mut self, p: DidSaveTextDocumentParams) {
-        if let (Some(text), Some(doc)) = (p.text, self.docs.get_mut(p.text_document.uri.as_str())) {
-            doc.text = text;
-        }
-        // A saved file may be `use`d by the other open documents: analyse them all.
-        let uris: Vec<Uri> = self.docs.keys().filter_map(|u| u.parse().ok()).collect();
-        for uri in uris {
-            let check = self.opts.motion_check != MotionCheck::Off
-                && (uri == p.text_document.uri || self.opts.motion_check == MotionCheck::OnChange);
-            self.schedule(&uri, check);
-        }
-    }
-
-    fn closed(&mut self, p: DidCloseTextDocumentParams) {
-        let uri = p.text_document.uri;
-        if let Some(doc) = self.docs.remove(uri.as_str()) {
-            for r in doc.waiting {
-                self.send(Response::new_ok(r.id, serde_json::Value::Null).into());
-            }
-        }
-        if let Ok(mut m) = self.latest.lock() {
-            m.remove(uri.as_str());
-        }
-        let _ = self.work.send(Work::Forget(uri.clone()));
-        self.publish(uri, Vec::new(), None);
-    }
-
-    fn schedule(&mut self, uri: &Uri, motion_check: bool) {
-        let Some(doc) = self.docs.get(uri.as_str()) else {
-            return;
-        };
-        if let Ok(mut m) = self.latest.lock() {
-            m.insert(uri.as_str().to_owned(), doc.version);
-        }
-        let _ = self.work.send(Work::Analyze(Job {
-            uri: uri.clone(),
-            version: doc.version,
-            text: doc.text.clone(),
-            path: uri_path(uri),
-            motion_check,
-        }));
-    }
-
-    fn publish(&self, uri: Uri, diagnostics: Vec<lsp_types::Diagnostic>, version: Option<i32>) {
-        let params = PublishDiagnosticsParams {
-            uri,
-            diagnostics,
-            version,
-        };
-        self.send(Notification::new(notif::PublishDiagnostics::METHOD.into(), params).into());
-    }
-
-    /// A worker's result: published if it is for the document's current version.
-    fn finished(&mut self, d: Done) {
-        match d {
-            Done::Analysed {
-                uri,
-                version,
-                analysis,
-                diagnostics,
-            } => {
-                let Some(doc) = self.docs.get_mut(uri.as_str()) else {
-                    return;
-                };
-                if doc.version != version {
-                    return;
-                }
-                doc.analysis = analysis;
-                doc.analysed = Some(version);
-                doc.front = diagnostics.clone();
-                let waiting = std::mem::take(&mut doc.waiting);
-                let a = doc.analysis.clone();
-                self.publish(uri, diagnostics, Some(version));
-                for r in waiting {
-                    self.answer(r, a.as_deref());
-                }
-            }
-            Done::Checked {
-                uri,
-                version,
-                diagnostics,
-            } => {
-                let Some(doc) = self.docs.get(uri.as_str()) else {
-                    return;
-                };
-                if doc.version != version || doc.analysed != Some(version) || diagnostics.is_empty()
-                {
-                    return;
-                }
-                let mut all = doc.front.clone();
-                all.extend(diagnostics);
-                self.publish(uri, all, Some(version));
-            }
-        }
     }
 }

@@ -1,0 +1,152 @@
+//! Document synchronisation: open, change, save and close, the analyses they
+//! schedule, and publishing the results that are still current.
+//!
+//! Part of the protocol layer ([`super::server`]): every change bumps the document's
+//! version and the shared newest-version map ([`super::worker::Latest`]), and queues an
+//! analysis; a worker's result is taken only for the version the document is at.
+
+use super::position::LineIndex;
+use super::server::{Document, MotionCheck, Server};
+use super::uri::uri_path;
+use super::worker::{Done, Job, Work};
+use lsp_server::{Notification, Response};
+use lsp_types::notification::{self as notif, Notification as _};
+use lsp_types::{
+    DidChangeTextDocumentParams, DidCloseTextDocumentParams, DidOpenTextDocumentParams,
+    DidSaveTextDocumentParams, PublishDiagnosticsParams, Uri,
+};
+
+impl Server {
+    pub(super) fn opened(&mut self, p: DidOpenTextDocumentParams) {
+        let doc = p.text_document;
+        self.docs.insert(
+            doc.uri.as_str().to_owned(),
+            Document {
+                version: doc.version,
+                text: doc.text,
+                analysis: None,
+                analysed: None,
+                front: Vec::new(),
+                waiting: Vec::new(),
+            },
+        );
+        self.schedule(&doc.uri, self.opts.motion_check != MotionCheck::Off);
+    }
+
+    pub(super) fn changed(&mut self, p: DidChangeTextDocumentParams) {
+        let Some(doc) = self.docs.get_mut(p.text_document.uri.as_str()) else {
+            return eprintln!("carvec lsp: a change of a document that is not open");
+        };
+        for change in p.content_changes {
+            match change.range {
+                None => doc.text = change.text,
+                Some(range) => {
+                    let ix = LineIndex::new(&doc.text);
+                    let (start, end) = (ix.offset(range.start), ix.offset(range.end));
+                    doc.text.replace_range(start..end.max(start), &change.text);
+                }
+            }
+        }
+        doc.version = p.text_document.version;
+        self.schedule(
+            &p.text_document.uri,
+            self.opts.motion_check == MotionCheck::OnChange,
+        );
+    }
+
+    pub(super) fn saved(&mut self, p: DidSaveTextDocumentParams) {
+        if let (Some(text), Some(doc)) = (p.text, self.docs.get_mut(p.text_document.uri.as_str())) {
+            doc.text = text;
+        }
+        // A saved file may be `use`d by the other open documents: analyse them all.
+        let uris: Vec<Uri> = self.docs.keys().filter_map(|u| u.parse().ok()).collect();
+        for uri in uris {
+            let check = self.opts.motion_check != MotionCheck::Off
+                && (uri == p.text_document.uri || self.opts.motion_check == MotionCheck::OnChange);
+            self.schedule(&uri, check);
+        }
+    }
+
+    pub(super) fn closed(&mut self, p: DidCloseTextDocumentParams) {
+        let uri = p.text_document.uri;
+        if let Some(doc) = self.docs.remove(uri.as_str()) {
+            for r in doc.waiting {
+                self.send(Response::new_ok(r.id, serde_json::Value::Null).into());
+            }
+        }
+        if let Ok(mut m) = self.latest.lock() {
+            m.remove(uri.as_str());
+        }
+        let _ = self.work.send(Work::Forget(uri.clone()));
+        self.publish(uri, Vec::new(), None);
+    }
+
+    fn schedule(&mut self, uri: &Uri, motion_check: bool) {
+        let Some(doc) = self.docs.get(uri.as_str()) else {
+            return;
+        };
+        if let Ok(mut m) = self.latest.lock() {
+            m.insert(uri.as_str().to_owned(), doc.version);
+        }
+        let _ = self.work.send(Work::Analyze(Job {
+            uri: uri.clone(),
+            version: doc.version,
+            text: doc.text.clone(),
+            path: uri_path(uri),
+            motion_check,
+        }));
+    }
+
+    fn publish(&self, uri: Uri, diagnostics: Vec<lsp_types::Diagnostic>, version: Option<i32>) {
+        let params = PublishDiagnosticsParams {
+            uri,
+            diagnostics,
+            version,
+        };
+        self.send(Notification::new(notif::PublishDiagnostics::METHOD.into(), params).into());
+    }
+
+    /// A worker's result: published if it is for the document's current version.
+    pub(super) fn finished(&mut self, d: Done) {
+        match d {
+            Done::Analysed {
+                uri,
+                version,
+                analysis,
+                diagnostics,
+            } => {
+                let Some(doc) = self.docs.get_mut(uri.as_str()) else {
+                    return;
+                };
+                if doc.version != version {
+                    return;
+                }
+                doc.analysis = analysis;
+                doc.analysed = Some(version);
+                doc.front = diagnostics.clone();
+                let waiting = std::mem::take(&mut doc.waiting);
+                let a = doc.analysis.clone();
+                self.publish(uri, diagnostics, Some(version));
+                for r in waiting {
+                    self.answer(r, a.as_deref());
+                }
+            }
+            Done::Checked {
+                uri,
+                version,
+                diagnostics,
+            } => {
+                let Some(doc) = self.docs.get(uri.as_str()) else {
+                    return;
+                };
+                if doc.version != version || doc.analysed != Some(version) || diagnostics.is_empty()
+                {
+                    return;
+                }
+                let mut all = doc.front.clone();
+                all.extend(diagnostics);
+                self.publish(uri, all, Some(version));
+            }
+        }
+    }
+}
