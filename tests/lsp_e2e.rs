@@ -152,6 +152,9 @@ fn a_session_from_initialize_to_exit() {
         "contentChanges": [{"text": FIXED}]}}));
     let d = c.diagnostics(URI, 2);
     assert!(d.is_empty(), "{d:?}");
+    // A file changed on disk may be `use`d: the open document is analysed again.
+    c.send(json!({"method": "workspace/didChangeWatchedFiles", "params": {"changes": []}}));
+    assert!(c.diagnostics(URI, 2).is_empty());
 
     c.send(json!({"id": 3, "method": "shutdown"}));
     let r = c.expect("shutdown result", |v| v["id"] == 3);

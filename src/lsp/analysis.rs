@@ -1,14 +1,15 @@
 //! Everything the language server knows about one version of one document.
 //!
 //! [`analyze`] runs the same code as `carvec check` and `carvec compile`: the evaluator
-//! ([`crate::eval::evaluate_file`], which parses and keeps the AST of every loaded
-//! file), then, when the drawing has no errors, the compile's first two stages
-//! ([`resolve_library`] and [`adapt_all`]: recognised skill, posterior, adapted path of
+//! ([`crate::eval::evaluate_file_recorded`], which parses and keeps the AST of every
+//! loaded file and logs the values names take, for hovers), then, when the drawing has
+//! no errors, the compile's first two stages ([`resolve_library`] and
+//! [`crate::compile::program::adapt_all`]: recognised skill, posterior, adapted path of
 //! every cut, W0701/E0701/E0702; [`analyze_cached`] reuses unchanged cuts through an
 //! [`AdaptCache`]). The motion check of a full compile is not run here
-//! (it is too slow per keystroke); the server runs it separately, see
-//! [`super::diagnostics`]. The result is immutable and `Send`: the server computes it on
-//! a worker thread and the editor features (`super::features`) read it.
+//! (it is too slow per keystroke); the server runs it on its own thread, see
+//! [`super::worker`]. The result is immutable, `Send` and `Sync`: the server computes
+//! it on a worker thread and the editor features ([`super::features`]) read it.
 
 use super::cache::AdaptCache;
 use super::position::LineIndex;

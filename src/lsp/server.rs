@@ -295,6 +295,10 @@ impl Server {
             notif::DidSaveTextDocument::METHOD => n
                 .extract::<DidSaveTextDocumentParams>(&method)
                 .map(|p| self.saved(p)),
+            notif::DidChangeWatchedFiles::METHOD => {
+                self.files_changed();
+                Ok(())
+            }
             notif::DidCloseTextDocument::METHOD => n
                 .extract::<DidCloseTextDocumentParams>(&method)
                 .map(|p| self.closed(p)),

@@ -67,6 +67,15 @@ impl Server {
         }
     }
 
+    /// Files changed on disk (`workspace/didChangeWatchedFiles`): any of them may be
+    /// `use`d by an open document, so analyse them all again.
+    pub(super) fn files_changed(&mut self) {
+        let uris: Vec<Uri> = self.docs.keys().filter_map(|u| u.parse().ok()).collect();
+        for uri in uris {
+            self.schedule(&uri, self.opts.motion_check == MotionCheck::OnChange);
+        }
+    }
+
     pub(super) fn closed(&mut self, p: DidCloseTextDocumentParams) {
         let uri = p.text_document.uri;
         if let Some(doc) = self.docs.remove(uri.as_str()) {
