@@ -24,17 +24,22 @@ pub mod table;
 #[derive(Debug, Parser)]
 #[command(name = "carvec", version, about, long_about = None)]
 #[command(args_conflicts_with_subcommands = true)]
-#[command(after_help = "Examples:\n  \
-    carvec examples/rope.carve -o rope.traj                compile with the built-in skills\n  \
+#[command(after_help = "Examples, one per command:\n  \
+    carvec examples/rope.carve -o rope.traj                compile (the default command)\n  \
+    carvec compile examples/rope.carve -o rope.csv --rate 50  the same, as CSV at 50 Hz\n  \
     carvec check examples/rope.carve                       report errors and warnings\n  \
     carvec check examples/rope.carve --message-format json one JSON diagnostic per line\n  \
     carvec cuts examples/rope.carve                        table of the lowered cuts\n  \
     carvec cuts examples/rope.carve --json                 the drawing with sampled observations\n  \
+    carvec explain examples/rope.carve                     per cut: skill, posterior, depth, time\n  \
+    carvec explain examples/rope.carve --json              the same with observations, frames, weights\n  \
+    carvec preview examples/rope.carve -o rope.svg         top and side view of what will be carved\n  \
+    carvec demos synth --seed 7 -o demos/                  generate the synthetic demonstrations\n  \
     carvec learn stdlib/demos/synthetic -o oak.json        learn a skill library from demonstrations\n  \
     carvec skills show default                             the skills of the built-in library\n  \
     carvec skills plot default -o skills.svg               draw them (mean ± 2σ over phase)\n  \
     carvec lsp                                             language server for editors (stdio)\n\n\
-    Docs: docs/README.md")]
+    Exit codes: 0 ok, 1 the program has errors, 2 usage or I/O errors. Docs: docs/README.md")]
 pub struct Cli {
     /// What to do; without a command, compile `FILE -o OUT`.
     #[command(subcommand)]
@@ -92,5 +97,26 @@ pub fn main() -> ExitCode {
         Some(Command::Lsp(args)) => lsp::run(args),
         Some(Command::Preview(args)) => preview::run(args),
         Some(Command::Skills(args)) => skills::run(&args),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn help_lists_every_command_with_an_example() {
+        let cmd = Cli::command();
+        let after = cmd.get_after_help().expect("examples").to_string();
+        for sub in cmd.get_subcommands() {
+            let name = sub.get_name();
+            assert!(
+                after.contains(&format!("carvec {name} ")),
+                "`carvec --help` has no example of `{name}`"
+            );
+            let about = sub.get_about().expect("an about").to_string();
+            assert!(about.contains("Example: `carvec"), "`{name}` about: {about}");
+        }
     }
 }
