@@ -116,7 +116,10 @@ mod tests {
                 "`carvec --help` has no example of `{name}`"
             );
             let about = sub.get_about().expect("an about").to_string();
-            assert!(about.contains("Example: `carvec"), "`{name}` about: {about}");
+            assert!(
+                about.contains("Example: `carvec"),
+                "`{name}` about: {about}"
+            );
         }
     }
 }
