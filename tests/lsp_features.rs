@@ -67,6 +67,7 @@ fn hovers() {
         ("number with a unit", "12mm", 1),
         ("plain number", "-5.8", 2),
         ("comment", "Fixture for", 2),
+        ("use path", "\"std/rope\"", 3),
     ];
     let mut out = String::new();
     for (what, needle, shift) in cases {
@@ -74,6 +75,21 @@ fn hovers() {
         out.push_str(&format!("## {what} (`{needle:?}` +{shift})\n{h}\n\n"));
     }
     insta::assert_snapshot!(out);
+}
+
+#[test]
+fn a_half_typed_let_still_defines_its_name() {
+    let text = "let half = (1, *\ncut line from (0, 0) to (half, 1)\n";
+    let a = analyze(text, None);
+    let doc = Doc::new(&a);
+    let d = definition(&doc, text.find("half,").unwrap()).expect("resolved");
+    assert_eq!(
+        d.target,
+        Target::File {
+            file: a.file,
+            range: 4..8
+        }
+    );
 }
 
 #[test]

@@ -39,6 +39,9 @@ pub fn hover(doc: &Doc, offset: usize) -> Option<Hover> {
             });
         }
     }
+    if let Some(h) = use_path(doc, pos) {
+        return Some(h);
+    }
     if let Some((tok, range)) = token_at(doc.text, pos as usize) {
         let word = match &tok {
             Token::Ident(w) if SOFT_KEYWORDS.contains(w) => Some(w.to_string()),
@@ -78,6 +81,43 @@ pub fn hover(doc: &Doc, offset: usize) -> Option<Hover> {
     };
     Some(Hover {
         range: site.span.range(),
+        markdown,
+    })
+}
+
+/// On the path of a `use`: the module and the patterns it defines.
+fn use_path(doc: &Doc, pos: u32) -> Option<Hover> {
+    let (path, span) = doc.index.sites.iter().find_map(|s| match &s.kind {
+        StmtSiteKind::Use { path, path_span } if path_span.start <= pos && pos <= path_span.end => {
+            Some((path, *path_span))
+        }
+        _ => None,
+    })?;
+    let markdown = match super::patterns::module_file(doc, path, span) {
+        Some(file) => {
+            let src = doc.evaluated.sources.get(file);
+            let program = crate::syntax::parse(file, &src.text).program;
+            let names: Vec<String> = super::patterns::own_patterns(&program, &src.text, None)
+                .iter()
+                .map(|p| format!("`{}`", p.signature()))
+                .collect();
+            let what = match &src.path {
+                Some(_) => "file",
+                None => "standard module",
+            };
+            format!(
+                "{what} `{path}` defines {}",
+                if names.is_empty() {
+                    "no patterns".to_string()
+                } else {
+                    names.join(", ")
+                }
+            )
+        }
+        None => format!("module `{path}` was not loaded (see its diagnostic)"),
+    };
+    Some(Hover {
+        range: span.range(),
         markdown,
     })
 }

@@ -164,16 +164,18 @@ struct PendingRef {
     skill: bool,
 }
 
-struct Walker {
+struct Walker<'t> {
+    text: &'t str,
     out: Index,
     refs: Vec<PendingRef>,
     owner: Option<usize>,
 }
 
 impl Index {
-    /// Walks `program` and resolves every name in it.
-    pub fn build(program: &Program) -> Index {
+    /// Walks `program` (parsed from `text`) and resolves every name in it.
+    pub fn build(program: &Program, text: &str) -> Index {
         let mut w = Walker {
+            text,
             out: Index::default(),
             refs: Vec::new(),
             owner: None,
@@ -279,7 +281,7 @@ impl Index {
     }
 }
 
-impl Walker {
+impl Walker<'_> {
     fn occ(&mut self, span: Span, name: &str, role: Role) -> usize {
         self.out.occurrences.push(Occurrence {
             span,
@@ -320,7 +322,8 @@ impl Walker {
 
     fn stmt(&mut self, s: &Stmt, scope_end: u32, top: bool) {
         match &s.node {
-            StmtKind::Units(_) | StmtKind::Error => {}
+            StmtKind::Units(_) => {}
+            StmtKind::Error => self.half_typed_let(s, scope_end, top),
             StmtKind::Skills(src) => {
                 if let SkillsSource::File(p) = src {
                     self.out.sites.push(StmtSite {
@@ -493,6 +496,41 @@ impl Walker {
             }
             StmtKind::Block(b) => self.block(b),
         }
+    }
+
+    /// A `let name = ...` whose value did not parse still binds `name` (as the evaluator
+    /// does, poisoned), so its uses below resolve.
+    fn half_typed_let(&mut self, s: &Stmt, scope_end: u32, top: bool) {
+        let Some(text) = self.text.get(s.span.range()) else {
+            return;
+        };
+        let Some(rest) = text.strip_prefix("let") else {
+            return;
+        };
+        let trimmed = rest.trim_start();
+        let len = trimmed
+            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .unwrap_or(trimmed.len());
+        let name = &trimmed[..len];
+        if !rest.starts_with([' ', '\t'])
+            || !name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+        {
+            return;
+        }
+        let start = s.span.start as usize + 3 + (rest.len() - trimmed.len());
+        let ident =
+            crate::span::Spanned::new(name.to_string(), Span::new(s.span.file, start..start + len));
+        if crate::syntax::lexer::KEYWORDS.contains(&name) {
+            return;
+        }
+        // Visible from the next line: a cursor at the end of the statement is still in it.
+        let end = s.span.end as usize;
+        let next_line = self.text[end.min(self.text.len())..]
+            .find('\n')
+            .map_or(self.text.len(), |i| end + i + 1);
+        let from = (next_line as u32).min(scope_end);
+        let global = top && self.owner.is_none();
+        self.def(&ident, DefKind::Let, from..scope_end, global);
     }
 
     /// The value of a setting; a bare name after `skill=` is a skill unless bound.

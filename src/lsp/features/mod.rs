@@ -76,7 +76,7 @@ impl<'a> Doc<'a> {
             program,
             evaluated: &a.evaluated,
             cuts,
-            index: Index::build(program),
+            index: Index::build(program, &a.text),
         }
     }
 
