@@ -64,15 +64,18 @@ fn cut_meta() -> Vec<CutMeta> {
             info: serde_json::json!({"line": 12, "skill": "straight_short", "posterior": 0.97}),
             distribution: Some(CutDistribution {
                 state: "position + quaternion log in the cut's local frame".into(),
+                state_layout: vec!["px".into()],
                 dofs: 1,
                 basis_count: 2,
                 basis_width: 0.02,
                 basis_centres: vec![0.0, 1.0],
                 mean: vec![0.001, -0.002],
                 covariance: vec![1e-6, 0.0, 0.0, 1e-6],
+                cut_phases: [0.3, 0.7],
                 phase_to_time: vec![[0.0, 0.2], [1.0, 0.4]],
                 frame_origin: [0.42, -0.01, -0.0182],
                 frame_orientation: [0.0, 0.0, 0.0, 1.0],
+                tool_rotation: [0.0, 0.0, 0.0, 1.0],
             }),
         },
         CutMeta {

@@ -82,6 +82,12 @@ pub fn workpiece_frame(settings: &Settings) -> Isometry3<f64> {
     )
 }
 
+/// The cut's local frame in the robot base frame: its frame on the workpiece placed as
+/// the program header places the workpiece.
+pub fn cut_frame(settings: &Settings, obs: &Observations) -> Isometry3<f64> {
+    workpiece_frame(settings) * local_frame(obs)
+}
+
 /// The cut's local frame on the workpiece (z up, origin on the surface).
 pub fn local_frame(obs: &Observations) -> Isometry3<f64> {
     let f = &obs.frame;
@@ -148,7 +154,7 @@ pub fn adapt_cut(
         .map(|i| clock.duration() * i as f64 / steps as f64)
         .collect();
 
-    let place = workpiece_frame(settings) * local_frame(&obs);
+    let place = cut_frame(settings, &obs);
     let tilt = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), cut.overrides.tool_tilt);
     let offset = cut.overrides.plane_offset;
     let mut depth = f64::NEG_INFINITY;

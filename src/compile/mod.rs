@@ -9,6 +9,7 @@
 
 pub mod adapt;
 pub mod checks;
+pub mod distribution;
 pub mod explain;
 pub mod program;
 pub mod stream;

@@ -6,6 +6,7 @@
 
 use super::adapt::{adapt_cut, AdaptError, AdaptedCut};
 use super::checks;
+use super::distribution::distribution;
 use crate::diag::{codes, did_you_mean, Diagnostic};
 use crate::drawing::{Cut, Drawing, SkillsChoice};
 use crate::library::builtin::{builtin_model, BUILTIN_NAME};
@@ -213,7 +214,17 @@ pub fn compile(drawing: &Drawing, opts: &CompileOptions) -> (Option<Compiled>, V
         library: library_name,
         source: opts.source.clone(),
     };
-    let cut_meta = cuts.iter().map(|c| cut_meta(c, drawing, model)).collect();
+    // Where each cut's path starts in the program (its first approach, cut or retract).
+    let mut starts = vec![0.0; drawing.cuts.len()];
+    for s in trajectory.segments.iter().rev() {
+        if let (true, Some(i)) = (s.kind.is_cut_path(), s.cut) {
+            starts[i] = s.start;
+        }
+    }
+    let cut_meta = cuts
+        .iter()
+        .map(|c| cut_meta(c, drawing, model, starts[c.index]))
+        .collect();
     (
         Some(Compiled {
             trajectory,
@@ -225,7 +236,7 @@ pub fn compile(drawing: &Drawing, opts: &CompileOptions) -> (Option<Compiled>, V
     )
 }
 
-fn cut_meta(a: &AdaptedCut, drawing: &Drawing, model: &SkillModel) -> CutMeta {
+fn cut_meta(a: &AdaptedCut, drawing: &Drawing, model: &SkillModel, start: f64) -> CutMeta {
     let cut = &drawing.cuts[a.index];
     let c = &model.library.components[a.component];
     CutMeta {
@@ -242,6 +253,6 @@ fn cut_meta(a: &AdaptedCut, drawing: &Drawing, model: &SkillModel) -> CutMeta {
             "duration_s": a.clock.duration(),
             "patterns": cut.call_chain.iter().map(|f| f.pattern.clone()).collect::<Vec<_>>(),
         }),
-        distribution: None,
+        distribution: Some(distribution(a, cut, &drawing.settings, model, start)),
     }
 }

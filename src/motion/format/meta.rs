@@ -56,12 +56,18 @@ pub struct Meta {
     pub source: String,
 }
 
-/// The adapted (conditioned) distribution of one cut, for evaluating the ProMP online.
+/// The adapted (conditioned) distribution of one cut, for evaluating the ProMP online:
+/// with `phi(z)` the normalised Gaussian basis (`basis_centres`, `basis_width`), the mean
+/// state at phase `z` is `y_d(z) = phi(z) . mean[d L .. (d + 1) L]`; the pose in the robot
+/// base frame is `frame ⊗ (y[0..3], exp(y[3..6])) ⊗ tool_rotation`; phase runs with
+/// program time along `phase_to_time`. See `docs/formats.md`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CutDistribution {
     /// What the state vector is (e.g. "position + quaternion log in the cut's local
     /// frame"), so a reader knows how to turn it into poses.
     pub state: String,
+    /// Names of the D state entries, in order (`["px", "py", "pz", "rx", "ry", "rz"]`).
+    pub state_layout: Vec<String>,
     /// Degrees of freedom D.
     pub dofs: usize,
     /// Basis functions per DoF L.
@@ -74,12 +80,20 @@ pub struct CutDistribution {
     pub mean: Vec<f64>,
     /// Conditioned covariance, row-major, (D·L)².
     pub covariance: Vec<f64>,
-    /// Knots `[phase, program time (s)]` of the piecewise-linear phase-to-time mapping.
+    /// Phases where the cutting segment begins and ends (`[z_s, z_e]`).
+    pub cut_phases: [f64; 2],
+    /// Knots `[phase, program time (s)]` of the piecewise-linear phase-to-time mapping:
+    /// the phases at which carvec evaluated the mean path (one every
+    /// [`crate::compile::adapt::PATH_STEP`] s), from phase 0 to 1.
     pub phase_to_time: Vec<[f64; 2]>,
-    /// The cut's local frame in the robot base frame: origin and `[qx, qy, qz, qw]`.
+    /// The cut's local frame in the robot base frame (m), `plane_offset` included (the
+    /// frame is lowered by it along its z-axis).
     pub frame_origin: [f64; 3],
     /// Orientation of the local frame, `[qx, qy, qz, qw]`.
     pub frame_orientation: [f64; 4],
+    /// The tool's own rotation applied after the state's (the `tool_tilt` about the tool's
+    /// x-axis), `[qx, qy, qz, qw]`.
+    pub tool_rotation: [f64; 4],
 }
 
 /// Per-cut metadata of the `.json` output.

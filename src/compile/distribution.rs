@@ -1,0 +1,67 @@
+//! The adapted distribution of a cut as the `.json` output carries it: enough for a
+//! controller to evaluate the conditioned ProMP online (the study's alternative to
+//! streaming poses), without carvec.
+//!
+//! The mean path of a cut is `y(z) = Phi(z) w+` in the cut's local frame (state
+//! `[px, py, pz, rx, ry, rz]`, the rotation part the study's half-angle quaternion log);
+//! carvec adds `plane_offset` to `pz`, turns the tool by `tool_tilt` about its own x-axis,
+//! and places the local frame on the workpiece in the robot base frame. Here the offset is
+//! folded into the frame (it lowers the frame along its z-axis), the tilt is the
+//! `tool_rotation` applied on the right, and the phase clock is given as the knots where
+//! carvec evaluated the path, so `frame ⊗ (y, exp(r)) ⊗ tool_rotation` at the knots are the
+//! poses motion interpolated between (tested against the written samples).
+
+use super::adapt::{cut_frame, AdaptedCut};
+use crate::drawing::Cut;
+use crate::drawing::Settings;
+use crate::motion::format::CutDistribution;
+use crate::skills::SkillModel;
+use nalgebra::{Translation3, UnitQuaternion, Vector3};
+
+/// What the state vector is, as the `.json` output says it.
+pub const STATE_DESCRIPTION: &str = "TCP position (m) and the half-angle quaternion logarithm \
+r of its orientation (exp r = cos|r| + r/|r| sin|r|), in the cut's local frame (x across, y \
+along the cut's start, z up from the surface)";
+
+fn xyzw(q: &UnitQuaternion<f64>) -> [f64; 4] {
+    let c = q.coords;
+    [c.x, c.y, c.z, c.w]
+}
+
+/// The distribution of adapted cut `a` (of drawn cut `cut`), whose path starts at program
+/// time `start` (s).
+pub fn distribution(
+    a: &AdaptedCut,
+    cut: &Cut,
+    settings: &Settings,
+    model: &SkillModel,
+    start: f64,
+) -> CutDistribution {
+    let t = &model.trajectory;
+    let c = &model.library.components[a.component];
+    let frame = cut_frame(settings, &a.observations)
+        * Translation3::new(0.0, 0.0, cut.overrides.plane_offset);
+    let tilt = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), cut.overrides.tool_tilt);
+    let cov = a.conditioning.posterior_cov();
+    let p = cov.nrows();
+    CutDistribution {
+        state: STATE_DESCRIPTION.to_string(),
+        state_layout: model.library.state_layout.clone(),
+        dofs: t.dofs,
+        basis_count: t.basis.len(),
+        basis_width: t.basis.width(),
+        basis_centres: t.basis.centres().to_vec(),
+        mean: a.weights.iter().copied().collect(),
+        covariance: (0..p * p).map(|k| cov[(k / p, k % p)]).collect(),
+        cut_phases: [c.cut_start, c.cut_end],
+        phase_to_time: a
+            .path
+            .times
+            .iter()
+            .map(|&lt| [a.clock.phase(lt), start + lt])
+            .collect(),
+        frame_origin: frame.translation.vector.into(),
+        frame_orientation: xyzw(&frame.rotation),
+        tool_rotation: xyzw(&tilt),
+    }
+}
