@@ -5,9 +5,12 @@
 //! Run: `cargo bench --bench compile`; figures in `docs/performance.md`.
 
 use carvec::compile::adapt::adapt_cut;
+use carvec::compile::program::{CompileOptions, DEFAULT_PERIOD};
+use carvec::compile::stream::{compile_to_writer, Outcome};
 use carvec::drawing::Drawing;
 use carvec::eval::evaluate_source;
 use carvec::library::builtin::builtin_model;
+use carvec::motion::format::Format;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
@@ -51,16 +54,20 @@ fn distinct_cuts(n: usize) -> Drawing {
     ev.drawing.expect("a drawing")
 }
 
-/// CPU time of the calling thread (s): a loaded shared machine inflates it far less than
-/// wall time.
-fn thread_cpu() -> f64 {
+/// CPU time of a clock (s): the calling thread's or the whole process's. A loaded shared
+/// machine inflates it far less than wall time.
+fn cpu_clock(clock: libc::clockid_t) -> f64 {
     let mut ts = libc::timespec {
         tv_sec: 0,
         tv_nsec: 0,
     };
     // SAFETY: `clock_gettime` writes one `timespec` through a valid pointer.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    unsafe { libc::clock_gettime(clock, &mut ts) };
     ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+fn thread_cpu() -> f64 {
+    cpu_clock(libc::CLOCK_THREAD_CPUTIME_ID)
 }
 
 /// Median over `batches` of the thread CPU time per call of `f` (batches of `n` calls).
@@ -103,5 +110,77 @@ fn per_cut(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, per_cut);
+/// A naguri panel program of `cuts` cuts (a multiple of 100): the 640 x 250 mm panel of
+/// `examples/panel.carve`, rows of 25 grooves, carved in `cuts / 1000` passes (and a
+/// partial one), so that every size stays on the board and within the arm's reach.
+pub fn panel_program(cuts: usize) -> String {
+    let mut src = String::from(
+        "units mm\nskills default\n\
+         workpiece surface_z=-18.2 origin=(595, -320) heading=90deg size=(640, 250)\n\
+         travel safe_z=10 speed=100mm/s\nhome at=(400, 0, 250)\nset plane_offset=-5.15\n\
+         use naguri from \"std/naguri\"\n",
+    );
+    let (passes, rest) = (cuts / 1000, cuts % 1000 / 25);
+    if passes > 0 {
+        src.push_str(&format!(
+            "for pass in 0..{passes} {{\n  translate (13, 8) {{\n    naguri(rows=40, cols=25, \
+             length=26mm, row_pitch=6mm, col_pitch=24mm, stagger=12mm)\n  }}\n}}\n"
+        ));
+    }
+    if rest > 0 {
+        src.push_str(&format!(
+            "translate (13, 8) {{\n  naguri(rows={rest}, cols=25, length=26mm, row_pitch=6mm, \
+             col_pitch=24mm, stagger=12mm)\n}}\n"
+        ));
+    }
+    src
+}
+
+/// Parse, evaluate, adapt, join, sample, check and format a program to `.traj` text
+/// (into a sink: the file system is measured with the release binary).
+fn compile_text(src: &str) -> usize {
+    let ev = evaluate_source("panel.carve", src, None);
+    let d = ev.drawing.expect("the panel evaluates");
+    let opts = CompileOptions {
+        period: DEFAULT_PERIOD,
+        source: "panel.carve".into(),
+    };
+    let mut sink = std::io::sink();
+    match compile_to_writer(&d, &opts, Format::Traj, &mut sink) {
+        (Outcome::Written(w), _) => w.samples,
+        (o, diags) => panic!("{o:?}: {diags:?}"),
+    }
+}
+
+fn programs(c: &mut Criterion) {
+    let panel = std::fs::read_to_string("examples/panel.carve").unwrap();
+    let mut group = c.benchmark_group("compile_traj");
+    group.sample_size(10);
+    group.bench_function("examples/panel.carve (1,000 cuts)", |b| {
+        b.iter(|| compile_text(black_box(&panel)))
+    });
+    for cuts in [100, 1000, 10_000] {
+        let src = panel_program(cuts);
+        let samples = compile_text(&src);
+        let t0 = process_cpu();
+        let _ = compile_text(&src);
+        let cpu = process_cpu() - t0;
+        eprintln!(
+            "{cuts} cuts: {samples} samples, process CPU time {:.3} s ({:.1} µs per cut)",
+            cpu,
+            cpu / cuts as f64 * 1e6
+        );
+        group.bench_function(format!("naguri_grid/{cuts}"), |b| {
+            b.iter(|| compile_text(black_box(&src)))
+        });
+    }
+    group.finish();
+}
+
+/// CPU time of the whole process, all threads (s).
+fn process_cpu() -> f64 {
+    cpu_clock(libc::CLOCK_PROCESS_CPUTIME_ID)
+}
+
+criterion_group!(benches, per_cut, programs);
 criterion_main!(benches);

@@ -21,6 +21,7 @@ use crate::motion::format::{Facts, Format, Meta, RowWriter, ToolInfo};
 use crate::motion::travel::MAX_STREAMED_SAMPLES;
 use crate::motion::{self, CutPath, Hemisphere, MotionConfig, Thresholds};
 use crate::span::Span;
+use std::io::Write;
 use std::path::Path;
 
 /// What a streamed compile wrote.
@@ -46,12 +47,44 @@ pub enum Outcome {
 }
 
 /// Compiles `drawing` straight into `path` in a line format (`format.streams()`), with
-/// the diagnostics (warnings, or the errors that stopped it).
+/// the diagnostics (warnings, or the errors that stopped it). The file is written through
+/// a temporary file and renamed over `path` only when nothing stopped the compile.
 pub fn compile_to_file(
     drawing: &Drawing,
     opts: &CompileOptions,
     format: Format,
     path: &Path,
+) -> (Outcome, Vec<Diagnostic>) {
+    let mut ran = None;
+    let result = crate::cli::output::write_atomic_with(path, |file| {
+        let (outcome, diags) = compile_to_writer(drawing, opts, format, file);
+        let keep = match &outcome {
+            Outcome::Written(_) => Ok(()),
+            // Not an I/O failure: abandons the temporary file so the output stays as it was.
+            Outcome::Stopped => Err(std::io::Error::other("the compile stopped")),
+            Outcome::Io(e) => Err(std::io::Error::new(e.kind(), e.to_string())),
+        };
+        ran = Some((outcome, diags));
+        keep
+    });
+    match (ran, result) {
+        (Some((Outcome::Written(w), diags)), Ok(())) => (Outcome::Written(w), diags),
+        (Some((Outcome::Written(_), diags)), Err(e)) => (Outcome::Io(e), diags),
+        (Some((outcome, diags)), _) => (outcome, diags),
+        (None, Err(e)) => (Outcome::Io(e), Vec::new()),
+        (None, Ok(())) => unreachable!("the writer ran"),
+    }
+}
+
+/// Compiles `drawing` into `out` in a line format (`format.streams()`), block by block.
+/// The bytes are written as they are checked: when the outcome is [`Outcome::Stopped`]
+/// (an error in the checks) the caller must discard what was written, as
+/// [`compile_to_file`] does.
+pub fn compile_to_writer(
+    drawing: &Drawing,
+    opts: &CompileOptions,
+    format: Format,
+    out: &mut dyn Write,
 ) -> (Outcome, Vec<Diagnostic>) {
     let (choice, library_name) = match resolve_library(drawing) {
         Ok(c) => c,
@@ -92,9 +125,8 @@ pub fn compile_to_file(
         cuts: plan.cut_count(),
         home: hemisphere.home(plan.home()),
     };
-    let mut check_diags = Vec::new();
-    let result = crate::cli::output::write_atomic_with(path, |file| {
-        let mut w = RowWriter::new(format, file, &facts, &meta)?;
+    let result = (|| -> std::io::Result<Vec<Diagnostic>> {
+        let mut w = RowWriter::new(format, &mut *out, &facts, &meta)?;
         let mut start = 0;
         loop {
             checker.feed(&block);
@@ -107,23 +139,23 @@ pub fn compile_to_file(
             hemisphere.fix(&mut block);
         }
         w.finish()?;
-        check_diags = checks::diagnostics(checker.finish(), drawing);
-        if check_diags.iter().any(Diagnostic::is_error) {
-            // Not an I/O failure: abandons the temporary file so the output stays as it was.
-            return Err(std::io::Error::other("the checks failed"));
-        }
-        Ok(())
-    });
+        Ok(checks::diagnostics(checker.finish(), drawing))
+    })();
+    let check_diags = match result {
+        Ok(d) => d,
+        Err(e) => return (Outcome::Io(e), diags),
+    };
     let stopped = check_diags.iter().any(Diagnostic::is_error);
     diags.extend(check_diags);
-    let outcome = match result {
-        Ok(()) => Outcome::Written(Written {
+    if stopped {
+        return (Outcome::Stopped, diags);
+    }
+    (
+        Outcome::Written(Written {
             cuts: paths.len(),
             samples: n,
             duration: facts.duration,
         }),
-        Err(_) if stopped => Outcome::Stopped,
-        Err(e) => Outcome::Io(e),
-    };
-    (outcome, diags)
+        diags,
+    )
 }
