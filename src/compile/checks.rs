@@ -29,6 +29,7 @@ pub fn code(kind: IssueKind) -> Code {
         IssueKind::AngularAcceleration => codes::ANGULAR_ACCELERATION_LIMIT,
         IssueKind::PositionJump => codes::POSITION_JUMP,
         IssueKind::OrientationJump => codes::ORIENTATION_JUMP,
+        IssueKind::OutOfReach => codes::OUT_OF_REACH,
         IssueKind::NotAtRest => codes::NOT_AT_REST,
         IssueKind::Timing => codes::SAMPLE_TIMING,
         IssueKind::NonFinite => codes::NON_FINITE_POSE,
@@ -102,6 +103,10 @@ pub fn help(issue: &Issue) -> Option<String> {
              (the limit is per sample)"
                 .to_string()
         }
+        IssueKind::OutOfReach => "place the board nearer the robot with `workpiece origin=...` \
+             (the robot base frame, in front of the arm), or `home at=...` if the home pose is \
+             the one out of reach"
+            .to_string(),
         _ => return None,
     })
 }

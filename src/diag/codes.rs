@@ -116,6 +116,7 @@ codes! {
     ANGULAR_ACCELERATION_LIMIT = "E0717", "a tool angular acceleration beyond `limits max_angular_accel`";
     POSITION_JUMP = "E0718", "the tool moving more than 10 mm between two output samples";
     ORIENTATION_JUMP = "E0719", "the tool turning more than 5° between two output samples";
+    OUT_OF_REACH = "E0720", "a pose whose flange is farther from the arm's shoulder than the FR3 reaches";
     // Internal guards: not reachable from a valid program (carvec builds the path so).
     NOT_AT_REST = "E0730", "the program not starting or ending at rest (internal guard)";
     SAMPLE_TIMING = "E0731", "sample times off the declared sample period (internal guard)";

@@ -74,6 +74,14 @@ pub const DH: [DhRow; DOF] = [
 /// Distance from frame 7 to the flange along its z-axis (m).
 pub const FLANGE_D: f64 = 0.107;
 
+/// Height of the shoulder (joint 2's axis) above the base (m): the first row's `d`.
+pub const SHOULDER_Z: f64 = 0.333;
+
+/// Largest distance from the shoulder to the flange over the joint limits (m), rounded
+/// up: sampling the kinematics within [`Q_MIN`]..[`Q_MAX`] finds 0.858 m (Franka's data
+/// sheet gives a reach of 855 mm). A flange pose farther than this cannot be reached.
+pub const FLANGE_REACH: f64 = 0.86;
+
 /// Conservative lower joint position limits of the FR3 (rad).
 pub const Q_MIN: Joints = [-2.3093, -1.5133, -2.4937, -2.7478, -2.4800, 0.8521, -2.6895];
 
@@ -229,5 +237,24 @@ mod tests {
         let mut q = READY;
         q[3] = -0.2;
         assert!(!within_limits(&q));
+    }
+
+    #[test]
+    fn flange_reach_bounds_the_kinematics_tightly() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let shoulder = Vector3::new(0.0, 0.0, SHOULDER_Z);
+        let reach = |q: &Joints| (flange_pose(q).translation.vector - shoulder).norm();
+        let mut best = 0.0_f64;
+        for _ in 0..20_000 {
+            let q: Joints = std::array::from_fn(|i| rng.random_range(Q_MIN[i]..=Q_MAX[i]));
+            best = best.max(reach(&q));
+        }
+        // The farthest posture the sampling of the doc comment found.
+        let far = [-0.6841, 0.4418, 1.7909, -0.4668, -0.0017, 2.6641, 2.3620];
+        assert!(within_limits(&far));
+        best = best.max(reach(&far));
+        assert!(best <= FLANGE_REACH, "reach {best}");
+        assert!(best > FLANGE_REACH - 0.005, "the bound is loose: {best}");
     }
 }

@@ -36,11 +36,13 @@ pub enum IssueKind {
     /// A cut's path leans the blade to one side (its x-axis out of the board plane) more
     /// than the side-tilt limit.
     SideTilt,
+    /// The flange is farther from the arm's shoulder than the arm reaches.
+    OutOfReach,
 }
 
 impl IssueKind {
     /// Every kind, in catalogue order.
-    pub const ALL: [IssueKind; 14] = [
+    pub const ALL: [IssueKind; 15] = [
         IssueKind::Timing,
         IssueKind::NonFinite,
         IssueKind::NonUnitQuaternion,
@@ -55,6 +57,7 @@ impl IssueKind {
         IssueKind::TravelThroughBoard,
         IssueKind::TooDeep,
         IssueKind::SideTilt,
+        IssueKind::OutOfReach,
     ];
 
     /// The stable snake_case name (never changes meaning once released).
@@ -74,6 +77,7 @@ impl IssueKind {
             IssueKind::TravelThroughBoard => "travel_through_board",
             IssueKind::TooDeep => "too_deep",
             IssueKind::SideTilt => "side_tilt",
+            IssueKind::OutOfReach => "out_of_reach",
         }
     }
 
@@ -224,6 +228,11 @@ impl Issue {
                 "the blade tilts {} to one side at {t:.3} s, more than the limit of {}",
                 deg(v),
                 deg(l)
+            ),
+            IssueKind::OutOfReach => format!(
+                "the flange is {:.0} mm from the arm's shoulder at {t:.3} s, beyond its reach of {:.0} mm",
+                v * 1e3,
+                l * 1e3
             ),
         };
         let over = if self.count > 1 {

@@ -5,7 +5,7 @@
 //! pose jumps between consecutive samples, Cartesian and angular speed and acceleration
 //! (finite differences) within the arm's limits, rest at both ends, travel never closer to
 //! the board than the clearance, cuts never deeper than the depth limit nor leaning the
-//! blade to one side beyond the side-tilt limit. Each
+//! blade to one side beyond the side-tilt limit, and the flange within the arm's reach. Each
 //! [`Issue`] names its [`Location`] (the cut, or the travel between two cuts, that caused
 //! it) so the compile can report it at that cut's source span; runs of consecutive
 //! offending samples of one kind and place are merged into one issue with the worst value.
@@ -16,8 +16,9 @@ mod issue;
 pub use issue::{Issue, IssueKind, Location};
 
 use super::{rotation_vector, Sample, SegmentKind, Trajectory};
-use crate::drawing::Settings;
-use nalgebra::Vector3;
+use crate::drawing::{Settings, Tool};
+use crate::robot::fr3;
+use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 
 pub use crate::eval::settings::{FR3_MAX_ANGULAR_ACCEL, FR3_MAX_ANGULAR_SPEED};
@@ -53,6 +54,12 @@ pub struct Thresholds {
     pub max_step_angle: f64,
     /// Largest speed over the first and the last sample interval (m/s).
     pub rest_speed: f64,
+    /// The flange's origin in the TCP frame (m): where the arm holds the tool.
+    pub flange_in_tcp: Vector3<f64>,
+    /// The arm's shoulder (joint 2's axis) in the base frame (m).
+    pub shoulder: Vector3<f64>,
+    /// Largest distance from the shoulder to the flange (m).
+    pub max_reach: f64,
     /// Largest deviation of a quaternion's norm from 1.
     pub unit_tolerance: f64,
     /// Largest deviation of a sample time from `n * period` (s).
@@ -75,6 +82,9 @@ impl Thresholds {
             max_step: DEFAULT_MAX_STEP,
             max_step_angle: DEFAULT_MAX_STEP_ANGLE,
             rest_speed: DEFAULT_REST_SPEED,
+            flange_in_tcp: flange_in_tcp(&settings.tool),
+            shoulder: Vector3::new(0.0, 0.0, fr3::SHOULDER_Z),
+            max_reach: fr3::FLANGE_REACH,
             unit_tolerance: 1e-6,
             time_tolerance: 1e-6,
         }
@@ -175,6 +185,13 @@ fn finite(s: &Sample) -> bool {
 
 fn unit(s: &Sample, th: &Thresholds) -> bool {
     (s.pose.orientation.quaternion().norm() - 1.0).abs() <= th.unit_tolerance
+}
+
+/// The flange's origin in the TCP frame: the inverse of the tool's flange-to-TCP transform
+/// (`tcp_offset` in the flange frame, the shaft pitched by `tcp_pitch` about x).
+fn flange_in_tcp(tool: &Tool) -> Vector3<f64> {
+    let pitch = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), tool.tcp_pitch);
+    -(pitch.inverse() * Vector3::from(tool.tcp_offset))
 }
 
 /// The angle of the tool's x-axis (across the blade) out of the horizontal board plane
@@ -292,6 +309,11 @@ impl<'a> Checker<'a> {
                 let norm = s.pose.orientation.quaternion().norm();
                 if !unit(s, th) {
                     out.push(finding(IssueKind::NonUnitQuaternion, n, t, norm, 1.0));
+                }
+                let flange = s.pose.position + s.pose.orientation * th.flange_in_tcp;
+                let reach = (flange - th.shoulder).norm();
+                if reach > th.max_reach {
+                    out.push(finding(IssueKind::OutOfReach, n, t, reach, th.max_reach));
                 }
                 let height = s.pose.position.z - th.surface_z;
                 if s.kind.is_cut_path() {
