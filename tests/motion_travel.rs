@@ -309,8 +309,10 @@ proptest! {
 
     #[test]
     fn random_cuts_travel_above_the_board(
+        // Cuts within the arm's reach at every heading: the flange is 0.15 m from the TCP,
+        // so TCPs at most 0.68 m from the shoulder keep it within the 0.86 m reach.
         cuts in prop::collection::vec(
-            (0.35f64..0.65, -0.2f64..0.2, -std::f64::consts::PI..std::f64::consts::PI, 0.01f64..0.07, -30.0f64..30.0),
+            (0.35f64..0.55, -0.2f64..0.2, -std::f64::consts::PI..std::f64::consts::PI, 0.01f64..0.07, -30.0f64..30.0),
             1..4,
         ),
         home in prop::option::of((0.3f64..0.6, -0.2f64..0.2, 0.0f64..0.3)),
