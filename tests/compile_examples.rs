@@ -31,6 +31,10 @@ fn examples_compile_and_read_back_sane() {
             "{example}: {}",
             String::from_utf8_lossy(&run.stderr)
         );
+        // The examples are what makers copy: no warnings (every cut reaches the wood,
+        // none is unlike the demonstrations).
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(!stderr.contains("Warning"), "{example}: {stderr}");
         let text = std::fs::read_to_string(&out).unwrap();
         let parsed = Format::Traj.dialect().parse(&text).unwrap();
         let period = parsed.period.unwrap();

@@ -153,6 +153,9 @@ pub fn adapt_all(drawing: &Drawing, model: &SkillModel) -> (Vec<AdaptedCut>, Vec
                         cut,
                     ));
                 }
+                if a.depth <= 0.0 {
+                    diags.push(chain_notes(air_cut(&a, cut), cut));
+                }
                 cuts.push(a);
             }
             Err(AdaptError::UnknownSkill(name)) => {
@@ -179,6 +182,22 @@ pub fn adapt_all(drawing: &Drawing, model: &SkillModel) -> (Vec<AdaptedCut>, Vec
         }
     }
     (cuts, diags)
+}
+
+/// W0702: the adapted path never goes below the surface, so the cut carves nothing
+/// (usually a `plane_offset` raised too far; the study's offsets compensated its own arm
+/// and board).
+fn air_cut(a: &AdaptedCut, cut: &Cut) -> Diagnostic {
+    let above = -a.depth * 1e3;
+    let offset = cut.overrides.plane_offset * 1e3;
+    Diagnostic::warning(codes::AIR_CUT, cut.span, "this cut never reaches the wood")
+        .with_primary_label(format!(
+        "its deepest point stays {above:.2} mm above the surface (plane_offset {offset:+.1} mm)"
+    ))
+        .with_help(format!(
+            "lower `plane_offset` below {:+.1} mm (negative is deeper) to carve with this cut",
+            offset - above
+        ))
 }
 
 /// Compiles a drawing. Returns the result (if there is no error) and the diagnostics

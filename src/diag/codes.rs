@@ -130,5 +130,6 @@ codes! {
     UNUSED_PARAMETER = "W0202", "a pattern parameter that its body never uses";
     SHADOWED_PATTERN = "W0203", "a pattern that hides an imported pattern of the same name";
     OUT_OF_DISTRIBUTION = "W0701", "a cut unlike every demonstration the skills were learned from";
+    AIR_CUT = "W0702", "a cut whose path never goes below the surface";
     // -- end of warnings --
 }
