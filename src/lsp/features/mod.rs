@@ -23,6 +23,7 @@ pub mod patterns;
 pub mod semantic;
 pub mod skills;
 pub mod symbols;
+mod walk;
 
 use super::Analysis;
 use crate::eval::Evaluated;
