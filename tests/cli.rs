@@ -1,18 +1,7 @@
 //! The `check` and `cuts` commands: exit codes, output streams and formats.
 
-use std::process::Command;
-
-fn carvec(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_carvec"))
-        .args(args)
-        .output()
-        .expect("carvec runs");
-    (
-        out.status.code().expect("an exit code"),
-        String::from_utf8(out.stdout).expect("utf-8 stdout"),
-        String::from_utf8(out.stderr).expect("utf-8 stderr"),
-    )
-}
+mod cli_common;
+use cli_common::carvec;
 
 #[test]
 fn check_exit_codes() {

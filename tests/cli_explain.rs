@@ -2,19 +2,9 @@
 //! codes.
 
 use serde_json::Value;
-use std::process::Command;
 
-fn carvec(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_carvec"))
-        .args(args)
-        .output()
-        .expect("carvec runs");
-    (
-        out.status.code().expect("an exit code"),
-        String::from_utf8(out.stdout).expect("utf-8 stdout"),
-        String::from_utf8(out.stderr).expect("utf-8 stderr"),
-    )
-}
+mod cli_common;
+use cli_common::carvec;
 
 fn explain_json(file: &str) -> Value {
     let (code, out, err) = carvec(&["explain", file, "--json"]);

@@ -2,21 +2,13 @@
 //! travel per gap; failing cuts are marked; bad input writes nothing.
 
 use std::path::Path;
-use std::process::Command;
 
-fn carvec(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_carvec"))
-        .args(args)
-        .output()
-        .expect("carvec runs");
-    (
-        out.status.code().expect("an exit code"),
-        String::from_utf8(out.stderr).expect("utf-8 stderr"),
-    )
-}
+mod cli_common;
+use cli_common::carvec;
 
 fn preview(file: &str, out: &Path) -> (i32, String) {
-    carvec(&["preview", file, "-o", out.to_str().unwrap()])
+    let (code, _, err) = carvec(&["preview", file, "-o", out.to_str().unwrap()]);
+    (code, err)
 }
 
 /// Elements whose `class` attribute contains the word `class`.
