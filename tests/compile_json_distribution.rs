@@ -108,10 +108,10 @@ fn json_distribution_reproduces_the_cutting_samples() {
         worst_p, worst_q
     );
     // The written samples are rounded to 1 µm and 1e-9 and motion interpolates between
-    // the knots (cubic Hermite in position, SLERP in orientation, 20 ms apart), while this
-    // evaluates the mean at the linearly interpolated phase: positions agree to a few
-    // micrometres, orientations to a few 1e-4 (0.02°; measured 1.7 µm and 1.0e-4 on
-    // tour.carve).
-    assert!(worst_p < 5e-6, "position off by {worst_p} m");
+    // the knots (cubic Hermite in position and in the rotation vector, 101 knots at equal
+    // phase steps), while this evaluates the mean at the linearly interpolated phase:
+    // positions agree to a few micrometres, orientations to a few 1e-4 (0.02°; measured
+    // 5.9 µm on tour.carve).
+    assert!(worst_p < 1e-5, "position off by {worst_p} m");
     assert!(worst_q < 3e-4, "orientation off by {worst_q}");
 }

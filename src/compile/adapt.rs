@@ -9,7 +9,9 @@
 //!    the component instead (the posterior is still reported).
 //! 3. Condition the chosen component on the observations ([`SkillModel::adapt`]).
 //! 4. Time it ([`super::timing::PhaseClock`]) and evaluate the adapted mean over the
-//!    component's whole phase: approach, cut, retract.
+//!    component's whole phase (approach, cut, retract) at the fixed phases
+//!    [`crate::skills::path_phases`]: one product of the library's precomputed basis rows
+//!    ([`SkillModel::path_basis`]) with the weights, no basis function evaluated per cut.
 //! 5. Adjust: `plane_offset` moves the path along the surface normal (negative =
 //!    deeper); `tool_tilt` rotates the tool frame about its own x-axis (positive =
 //!    steeper: the tool's x-axis points to the left of the cutting direction, so a
@@ -24,12 +26,11 @@ use crate::motion::{CutPath, Pose};
 use crate::promp::condition::Precomputed;
 use crate::promp::state_to_pose;
 use crate::skills::recognize::{Likelihood, Recognition};
-use crate::skills::SkillModel;
-use nalgebra::{DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use crate::skills::{path_phases, SkillModel};
+use nalgebra::{
+    DMatrixView, DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3,
+};
 use std::sync::Arc;
-
-/// Spacing of the poses handed to motion (s); motion interpolates between them.
-pub const PATH_STEP: f64 = 0.02;
 
 /// One cut after adaptation.
 #[derive(Debug, Clone)]
@@ -149,24 +150,28 @@ pub fn adapt_cut(
         c.cut_start,
         c.cut_end,
     );
-    let steps = (clock.duration() / PATH_STEP).ceil().max(2.0) as usize;
-    let times: Vec<f64> = (0..=steps)
-        .map(|i| clock.duration() * i as f64 / steps as f64)
-        .collect();
+    let times: Vec<f64> = path_phases().map(|z| clock.time(z)).collect();
+    let l = model.trajectory.basis.len();
+    let w = DMatrixView::from_slice(weights.as_slice(), l, model.trajectory.dofs);
+    let states = model.path_basis() * w; // (PATH_INTERVALS + 1) x D
 
     let place = cut_frame(settings, &obs);
     let tilt = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), cut.overrides.tool_tilt);
     let offset = cut.overrides.plane_offset;
-    let mut depth = f64::NEG_INFINITY;
+    let mut below = Vec::with_capacity(times.len());
     let mut poses = Vec::with_capacity(times.len());
     let mut last_q: Option<UnitQuaternion<f64>> = None;
-    let mut eval = StateEval::new(model);
-    for &t in &times {
-        let y = eval.state(&weights, clock.phase(t));
-        let mut local = state_to_pose(y);
+    // A library's state may have fewer than the six pose dimensions (zeros then).
+    let mut y = [0.0; 6];
+    let used = model.trajectory.dofs.min(6);
+    for i in 0..times.len() {
+        for (d, v) in y.iter_mut().enumerate().take(used) {
+            *v = states[(i, d)];
+        }
+        let mut local = state_to_pose(&y);
         local.translation.z += offset;
         local.rotation *= tilt;
-        depth = depth.max(-local.translation.z);
+        below.push(-local.translation.z);
         let world = place * local;
         let mut q = world.rotation;
         // Keep consecutive quaternions in one hemisphere (no sign flips in the output).
@@ -178,7 +183,8 @@ pub fn adapt_cut(
         last_q = Some(q);
         poses.push(Pose::new(world.translation.vector, q));
     }
-    let deviation = deviation(&mut eval, model, &weights, c.cut_start, c.cut_end, &obs);
+    let depth = deepest(&below);
+    let deviation = deviation(&conditioning, &weights, &obs);
     Ok(AdaptedCut {
         index,
         recognition,
@@ -201,72 +207,31 @@ pub fn adapt_cut(
     })
 }
 
-/// Evaluates mean states `Phi(z) w` one phase at a time without allocating: the
-/// unnormalised basis row by [`crate::promp::Basis::gaussians_into`], one dot product
-/// per DoF, times the reciprocal of the normaliser.
-struct StateEval<'a> {
-    model: &'a SkillModel,
-    phi: Vec<f64>,
-    state: Vec<f64>,
-}
-
-impl<'a> StateEval<'a> {
-    fn new(model: &'a SkillModel) -> Self {
-        let t = &model.trajectory;
-        StateEval {
-            model,
-            phi: vec![0.0; t.basis.len()],
-            state: vec![0.0; t.dofs.max(6)],
-        }
+/// The largest of values sampled at equal phase steps, refined by the vertex of the
+/// parabola through the largest sample and its neighbours (the samples alone can miss
+/// the peak between them by a few hundredths of a millimetre).
+fn deepest(v: &[f64]) -> f64 {
+    let Some((i, &peak)) = v.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)) else {
+        return f64::NEG_INFINITY;
+    };
+    if i == 0 || i + 1 == v.len() {
+        return peak;
     }
-
-    /// The state at phase `z` (the first `D` entries).
-    fn state(&mut self, w: &DVector<f64>, z: f64) -> &[f64] {
-        let t = &self.model.trajectory;
-        let l = t.basis.len();
-        let inv = 1.0 / t.basis.gaussians_into(z, &mut self.phi);
-        for (d, s) in self.state.iter_mut().take(t.dofs).enumerate() {
-            *s = dot(&self.phi, &w.as_slice()[d * l..(d + 1) * l]) * inv;
-        }
-        &self.state
+    let (a, b, c) = (v[i - 1], peak, v[i + 1]);
+    let curvature = a - 2.0 * b + c;
+    if curvature >= 0.0 {
+        return peak;
     }
-}
-
-/// A dot product with four partial sums (vectorises; the order differs from a strict
-/// left-to-right sum only in the last bits).
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for i in 0..4 {
-            acc[i] += x[i] * y[i];
-        }
-    }
-    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for (x, y) in ra.iter().zip(rb) {
-        s += x * y;
-    }
-    s
+    b - (c - a) * (c - a) / (8.0 * curvature)
 }
 
 /// Largest distance in the local board plane between the adapted path at the
-/// observation phases and the observed (drawn) points.
-fn deviation(
-    eval: &mut StateEval,
-    model: &SkillModel,
-    w: &DVector<f64>,
-    z_s: f64,
-    z_e: f64,
-    obs: &Observations,
-) -> f64 {
-    let [dx, dy] = model.observed_dofs;
-    obs.phase
-        .iter()
+/// observation phases and the observed (drawn) points, from the conditioning's own basis
+/// rows at those phases.
+fn deviation(pre: &Precomputed, w: &DVector<f64>, obs: &Observations) -> f64 {
+    let at = pre.observed(w);
+    at.chunks_exact(2)
         .zip(&obs.local)
-        .map(|(z, p)| {
-            let y = eval.state(w, z_s + z * (z_e - z_s));
-            ((y[dx] - p.x).powi(2) + (y[dy] - p.y).powi(2)).sqrt()
-        })
+        .map(|(y, p)| ((y[0] - p.x).powi(2) + (y[1] - p.y).powi(2)).sqrt())
         .fold(0.0, f64::max)
 }

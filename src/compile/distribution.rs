@@ -15,7 +15,7 @@ use super::adapt::{cut_frame, AdaptedCut};
 use crate::drawing::Cut;
 use crate::drawing::Settings;
 use crate::motion::format::CutDistribution;
-use crate::skills::SkillModel;
+use crate::skills::{path_phases, SkillModel};
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 
 /// What the state vector is, as the `.json` output says it.
@@ -54,11 +54,9 @@ pub fn distribution(
         mean: a.weights.iter().copied().collect(),
         covariance: (0..p * p).map(|k| cov[(k / p, k % p)]).collect(),
         cut_phases: [c.cut_start, c.cut_end],
-        phase_to_time: a
-            .path
-            .times
-            .iter()
-            .map(|&lt| [a.clock.phase(lt), start + lt])
+        phase_to_time: path_phases()
+            .zip(&a.path.times)
+            .map(|(z, lt)| [z, start + lt])
             .collect(),
         frame_origin: frame.translation.vector.into(),
         frame_orientation: xyzw(&frame.rotation),

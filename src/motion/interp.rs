@@ -2,49 +2,69 @@
 //!
 //! Position: piecewise cubic Hermite, with each sample's tangent the derivative of the
 //! parabola through it and its neighbours (one-sided at the ends), so the path passes
-//! through every sample and its velocity is continuous. Orientation: SLERP between
-//! consecutive samples (shortest arc), so the body angular velocity is constant on each
-//! interval. The derivatives at the two ends are what travel moves match.
+//! through every sample and its velocity is continuous.
+//!
+//! Orientation: the same Hermite interpolation in one chart of the rotation group. Every
+//! sample's orientation is written as `q_ref Exp(r_i)` with `q_ref` the middle sample and
+//! `r_i` a rotation vector (axis times angle); the `r_i` are interpolated like positions
+//! and mapped back, so the orientation passes through every sample and its angular
+//! velocity is continuous (SLERP between samples would hold it constant per interval and
+//! jump at every sample: an angular acceleration spike the arm would feel). A path that
+//! turns further than [`CHART_LIMIT`] from its middle sample, where the chart bends
+//! badly, falls back to SLERP. The derivatives at the two ends are what travel moves
+//! match; the body angular velocity is `J_r(r) r'` with `J_r` the right Jacobian of the
+//! rotation group.
 
 use super::quintic::End;
 use super::{rotation_vector, slerp, CutPath, Pose};
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+/// Largest angle (rad) of any sample from the middle sample for which orientations are
+/// interpolated in the chart (beyond it, SLERP).
+pub const CHART_LIMIT: f64 = 2.5;
 
 /// A cut path ready to evaluate at any time of its own clock.
 #[derive(Debug, Clone)]
 pub struct CutInterp<'a> {
     path: &'a CutPath,
     tangents: Vec<Vector3<f64>>,
+    /// The chart's orientations and their tangents, if the path stays in the chart.
+    chart: Option<Chart>,
+}
+
+/// Orientations as rotation vectors relative to a reference orientation.
+#[derive(Debug, Clone)]
+struct Chart {
+    reference: UnitQuaternion<f64>,
+    values: Vec<Vector3<f64>>,
+    tangents: Vec<Vector3<f64>>,
 }
 
 impl<'a> CutInterp<'a> {
     /// Precomputes the tangents of a validated path.
     pub fn new(path: &'a CutPath) -> Self {
-        let t = &path.times;
         let p: Vec<Vector3<f64>> = path.poses.iter().map(|q| q.position).collect();
-        let n = p.len();
-        let mut tangents = Vec::with_capacity(n);
-        for k in 0..n {
-            let m = if n == 2 {
-                (p[1] - p[0]) / (t[1] - t[0])
-            } else if k == 0 {
-                parabola_slope(t[0], t[1], t[2], &p[0], &p[1], &p[2], t[0])
-            } else if k == n - 1 {
-                parabola_slope(
-                    t[n - 3],
-                    t[n - 2],
-                    t[n - 1],
-                    &p[n - 3],
-                    &p[n - 2],
-                    &p[n - 1],
-                    t[n - 1],
-                )
-            } else {
-                parabola_slope(t[k - 1], t[k], t[k + 1], &p[k - 1], &p[k], &p[k + 1], t[k])
-            };
-            tangents.push(m);
+        let tangents = hermite_tangents(&path.times, &p);
+        let reference = path.poses[path.poses.len() / 2].orientation;
+        let inv = reference.inverse();
+        let values: Vec<Vector3<f64>> = path
+            .poses
+            .iter()
+            .map(|q| rotation_vector(&(inv * q.orientation)))
+            .collect();
+        let chart = values
+            .iter()
+            .all(|r| r.norm() <= CHART_LIMIT)
+            .then(|| Chart {
+                reference,
+                tangents: hermite_tangents(&path.times, &values),
+                values,
+            });
+        CutInterp {
+            path,
+            tangents,
+            chart,
         }
-        CutInterp { path, tangents }
     }
 
     /// The interval `k` with `times[k] <= t <= times[k + 1]`.
@@ -60,17 +80,27 @@ impl<'a> CutInterp<'a> {
         let (t0, t1) = (self.path.times[k], self.path.times[k + 1]);
         let h = t1 - t0;
         let s = ((t - t0) / h).clamp(0.0, 1.0);
+        let w = HermiteWeights::at(s, h);
         let (a, b) = (&self.path.poses[k], &self.path.poses[k + 1]);
-        let (s2, s3) = (s * s, s * s * s);
-        let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
-        let h10 = s3 - 2.0 * s2 + s;
-        let h01 = -2.0 * s3 + 3.0 * s2;
-        let h11 = s3 - s2;
-        let position = a.position * h00
-            + self.tangents[k] * (h10 * h)
-            + b.position * h01
-            + self.tangents[k + 1] * (h11 * h);
-        Pose::new(position, slerp(&a.orientation, &b.orientation, s))
+        let position = w.blend(
+            &a.position,
+            &self.tangents[k],
+            &b.position,
+            &self.tangents[k + 1],
+        );
+        let orientation = match &self.chart {
+            Some(c) => {
+                let r = w.blend(
+                    &c.values[k],
+                    &c.tangents[k],
+                    &c.values[k + 1],
+                    &c.tangents[k + 1],
+                );
+                c.reference * UnitQuaternion::from_scaled_axis(r)
+            }
+            None => slerp(&a.orientation, &b.orientation, s),
+        };
+        Pose::new(position, orientation)
     }
 
     /// Second derivative of the Hermite interval `k` at its start (`at_end = false`) or end.
@@ -85,14 +115,21 @@ impl<'a> CutInterp<'a> {
         }
     }
 
-    /// Body-frame angular velocity on interval `k` (constant under SLERP, rad/s).
-    fn body_rate(&self, k: usize) -> Vector3<f64> {
-        let h = self.path.times[k + 1] - self.path.times[k];
-        let (a, b) = (
-            &self.path.poses[k].orientation,
-            &self.path.poses[k + 1].orientation,
-        );
-        rotation_vector(&(a.inverse() * b)) / h
+    /// Body-frame angular velocity at sample `i`, the first (`k = i`) or last (`k = i -
+    /// 1`) sample of interval `k` (rad/s).
+    fn body_rate(&self, i: usize, k: usize) -> Vector3<f64> {
+        match &self.chart {
+            Some(c) => right_jacobian(&c.values[i]) * c.tangents[i],
+            None => {
+                // Constant on the interval under SLERP.
+                let h = self.path.times[k + 1] - self.path.times[k];
+                let (a, b) = (
+                    &self.path.poses[k].orientation,
+                    &self.path.poses[k + 1].orientation,
+                );
+                rotation_vector(&(a.inverse() * b)) / h
+            }
+        }
     }
 
     /// Position, velocity and acceleration at the start of the path.
@@ -116,14 +153,81 @@ impl<'a> CutInterp<'a> {
 
     /// Orientation and body angular velocity at the start.
     pub fn start_rotation(&self) -> (UnitQuaternion<f64>, Vector3<f64>) {
-        (self.path.poses[0].orientation, self.body_rate(0))
+        (self.path.poses[0].orientation, self.body_rate(0, 0))
     }
 
     /// Orientation and body angular velocity at the end.
     pub fn end_rotation(&self) -> (UnitQuaternion<f64>, Vector3<f64>) {
         let n = self.path.poses.len();
-        (self.path.poses[n - 1].orientation, self.body_rate(n - 2))
+        (
+            self.path.poses[n - 1].orientation,
+            self.body_rate(n - 1, n - 2),
+        )
     }
+}
+
+/// The cubic Hermite basis at `s` in `[0, 1]` of an interval of length `h`.
+struct HermiteWeights {
+    h00: f64,
+    h10: f64,
+    h01: f64,
+    h11: f64,
+}
+
+impl HermiteWeights {
+    fn at(s: f64, h: f64) -> Self {
+        let (s2, s3) = (s * s, s * s * s);
+        HermiteWeights {
+            h00: 2.0 * s3 - 3.0 * s2 + 1.0,
+            h10: (s3 - 2.0 * s2 + s) * h,
+            h01: -2.0 * s3 + 3.0 * s2,
+            h11: (s3 - s2) * h,
+        }
+    }
+
+    /// The interpolant between values `a`, `b` with tangents `ma`, `mb`.
+    fn blend(
+        &self,
+        a: &Vector3<f64>,
+        ma: &Vector3<f64>,
+        b: &Vector3<f64>,
+        mb: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        a * self.h00 + ma * self.h10 + b * self.h01 + mb * self.h11
+    }
+}
+
+/// Tangents of the Hermite interpolant through timed values: the slope of the parabola
+/// through each value and its neighbours (one-sided at the ends; a line for two values).
+fn hermite_tangents(t: &[f64], p: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
+    let n = p.len();
+    if n == 2 {
+        let m = (p[1] - p[0]) / (t[1] - t[0]);
+        return vec![m, m];
+    }
+    (0..n)
+        .map(|k| {
+            let c = k.clamp(1, n - 2);
+            parabola_slope(t[c - 1], t[c], t[c + 1], &p[c - 1], &p[c], &p[c + 1], t[k])
+        })
+        .collect()
+}
+
+/// The right Jacobian of the rotation group at rotation vector `r`: the body angular
+/// velocity of `Exp(r(t))` is `J_r(r) r'`.
+fn right_jacobian(r: &Vector3<f64>) -> Matrix3<f64> {
+    let theta = r.norm();
+    let k = r.cross_matrix();
+    let (a, b) = if theta < 1e-6 {
+        (0.5, 1.0 / 6.0)
+    } else {
+        let t2 = theta * theta;
+        (
+            (1.0 - theta.cos()) / t2,
+            (theta - theta.sin()) / (t2 * theta),
+        )
+    };
+    Matrix3::identity() - k * a + k * k * b
 }
 
 /// Slope at `t` of the parabola through three timed points.
@@ -176,5 +280,92 @@ mod tests {
         // Orientation turns at 1 rad/s about y.
         let (_, w) = c.end_rotation();
         assert!((w - Vector3::new(0.0, 1.0, 0.0)).norm() < 1e-9);
+    }
+
+    /// Body angular velocity of `q(t)` by central differences.
+    fn rate(c: &CutInterp, t: f64) -> Vector3<f64> {
+        let h = 1e-6;
+        let (a, b) = (c.pose(t - h).orientation, c.pose(t + h).orientation);
+        rotation_vector(&(a.inverse() * b)) / (2.0 * h)
+    }
+
+    #[test]
+    fn orientation_passes_through_samples_with_continuous_rate() {
+        // A tool turning about a wandering axis, sampled unevenly.
+        let times = [0.0, 0.05, 0.12, 0.2, 0.26, 0.35, 0.41, 0.5];
+        let q = |t: f64| UnitQuaternion::from_euler_angles(0.3 * t.sin(), 1.2 * t, -0.8 * t * t);
+        let p = CutPath {
+            index: 0,
+            times: times.to_vec(),
+            poses: times
+                .iter()
+                .map(|&t| Pose::new(Vector3::new(t, 0.0, 0.0), q(t)))
+                .collect(),
+            cut_start: 0.0,
+            cut_end: 0.5,
+        };
+        let c = CutInterp::new(&p);
+        assert!(c.chart.is_some());
+        for (i, &t) in times.iter().enumerate() {
+            assert!(c.pose(t).orientation.angle_to(&p.poses[i].orientation) < 1e-12);
+        }
+        // Close to the true orientation between samples.
+        for i in 0..=100 {
+            let t = 0.005 * f64::from(i);
+            assert!(c.pose(t).orientation.angle_to(&q(t)) < 1e-3, "t={t}");
+        }
+        // The angular velocity does not jump at interior samples.
+        for &t in &times[1..times.len() - 1] {
+            let (l, r) = (rate(&c, t - 1e-4), rate(&c, t + 1e-4));
+            assert!((l - r).norm() < 0.05, "jump {} at {t}", (l - r).norm());
+        }
+        // The rates handed to travel are the interpolant's own.
+        let (_, w0) = c.start_rotation();
+        let (_, w1) = c.end_rotation();
+        assert!(
+            (w0 - rate(&c, 1e-5)).norm() < 1e-3,
+            "{w0} vs {}",
+            rate(&c, 1e-5)
+        );
+        assert!((w1 - rate(&c, 0.5 - 1e-5)).norm() < 1e-3);
+    }
+
+    #[test]
+    fn right_jacobian_maps_rotation_vector_rates_to_body_rates() {
+        let r = Vector3::new(0.4, -1.1, 0.7);
+        let dr = Vector3::new(-0.3, 0.2, 0.9);
+        let h = 1e-6;
+        let a = UnitQuaternion::from_scaled_axis(r - dr * h);
+        let b = UnitQuaternion::from_scaled_axis(r + dr * h);
+        let numeric = rotation_vector(&(a.inverse() * b)) / (2.0 * h);
+        assert!((right_jacobian(&r) * dr - numeric).norm() < 1e-8);
+        let small = Vector3::new(1e-8, 0.0, -2e-8);
+        assert!((right_jacobian(&small) - Matrix3::identity()).amax() < 1e-7);
+    }
+
+    #[test]
+    fn a_path_turning_past_the_chart_falls_back_to_slerp() {
+        // Five and a half radians about z, one radian per sample.
+        let times: Vec<f64> = (0..7).map(|i| f64::from(i) * 0.1).collect();
+        let p = CutPath {
+            index: 0,
+            times: times.clone(),
+            poses: times
+                .iter()
+                .map(|&t| {
+                    let q = UnitQuaternion::from_euler_angles(0.0, 0.0, 9.0 * t);
+                    Pose::new(Vector3::zeros(), q)
+                })
+                .collect(),
+            cut_start: 0.0,
+            cut_end: 0.6,
+        };
+        let c = CutInterp::new(&p);
+        assert!(c.chart.is_none());
+        for (i, &t) in times.iter().enumerate() {
+            assert!(c.pose(t).orientation.angle_to(&p.poses[i].orientation) < 1e-12);
+        }
+        let (_, w) = c.end_rotation();
+        assert!((w - Vector3::new(0.0, 0.0, 9.0)).norm() < 1e-9);
     }
 }

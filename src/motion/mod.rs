@@ -147,7 +147,8 @@ impl Trajectory {
 /// The adapted path of one cut: timed TCP poses in the robot base frame.
 ///
 /// Times are the cut's own clock, starting at 0 and strictly increasing; samples may be
-/// spaced unevenly (motion interpolates: cubic Hermite in position, SLERP in orientation).
+/// spaced unevenly (motion interpolates: cubic Hermite in position and in the rotation
+/// vector; see the `interp` module).
 /// `cut_start` and `cut_end` are the times where the cutting segment begins and ends (the
 /// skill component's surface crossings mapped to time): before is the approach, after the
 /// retract.

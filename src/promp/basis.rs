@@ -101,65 +101,6 @@ impl Basis {
         }
     }
 
-    /// Writes `phi_l(z)` for all `l` into `out` like [`Basis::eval_into`], with two
-    /// exponentials per row instead of `L`: the centres are evenly spaced (`Delta`
-    /// apart), so the ratio of neighbouring Gaussians is
-    /// `g_{l+1} / g_l = exp((2 (z - c_l) - Delta) Delta / (2 h))`, and each further ratio
-    /// is the previous one times the constant `exp(-Delta^2 / h)`. Starting at the nearest
-    /// centre (the largest value, as the stable form subtracts) and multiplying outward,
-    /// the values agree with [`Basis::eval_into`] to a few units in the last place (about
-    /// `1e-14` relative; tested). Used where many rows are evaluated per drawn cut (the
-    /// compile's path sampling); learning keeps [`Basis::eval_into`] so that learned
-    /// libraries stay byte for byte the same.
-    pub fn eval_fast_into(&self, z: f64, out: &mut [f64]) {
-        let sum = self.gaussians_into(z, out);
-        for o in out.iter_mut() {
-            *o /= sum;
-        }
-    }
-
-    /// The Gaussians of [`Basis::eval_fast_into`] before normalisation, scaled so that
-    /// the one at the nearest centre is 1; returns their sum (the normaliser). A caller
-    /// that only needs `phi(z) . w` divides one dot product by the sum instead of `L`
-    /// values.
-    pub fn gaussians_into(&self, z: f64, out: &mut [f64]) -> f64 {
-        let l = self.len();
-        debug_assert_eq!(out.len(), l);
-        if l == 1 {
-            out[0] = 1.0;
-            return 1.0;
-        }
-        let delta = 1.0 / (l - 1) as f64;
-        let inv = 1.0 / (2.0 * self.width);
-        let j = ((z / delta).round().max(0.0) as usize).min(l - 1);
-        let e = z - self.centres[j];
-        let step = (-2.0 * inv * delta * delta).exp();
-        out[j] = 1.0;
-        let (down, up) = out.split_at_mut(j);
-        let up = &mut up[1..];
-        // Both directions in one loop: two independent multiplication chains.
-        let (mut gu, mut gd) = (1.0, 1.0);
-        let mut ru = (inv * delta * (2.0 * e - delta)).exp();
-        let mut rd = (-inv * delta * (2.0 * e + delta)).exp();
-        let (mut su, mut sd) = (0.0, 0.0);
-        let (nu, nd) = (up.len(), down.len());
-        for i in 0..nu.max(nd) {
-            if i < nu {
-                gu *= ru;
-                up[i] = gu;
-                su += gu;
-                ru *= step;
-            }
-            if i < nd {
-                gd *= rd;
-                down[nd - 1 - i] = gd;
-                sd += gd;
-                rd *= step;
-            }
-        }
-        1.0 + su + sd
-    }
-
     /// The row `phi(z)` as a vector of length `L`.
     pub fn eval(&self, z: f64) -> DVector<f64> {
         let mut v = DVector::zeros(self.len());
@@ -208,33 +149,6 @@ mod tests {
         // at a centre, that function is the largest
         let v = b.eval(b.centres()[7]);
         assert_eq!(v.argmax().0, 7);
-    }
-
-    #[test]
-    fn fast_rows_match_eval() {
-        for (count, width) in [
-            (20, Basis::default_width(20)),
-            (5, 0.02),
-            (12, 0.001),
-            (1, 0.3),
-        ] {
-            let b = Basis::new(count, width);
-            let mut fast = vec![0.0; count];
-            for i in 0..=1000 {
-                let z = -0.2 + 1.4 * i as f64 / 1000.0;
-                b.eval_fast_into(z, &mut fast);
-                let exact = b.eval(z);
-                for (f, x) in fast.iter().zip(exact.iter()) {
-                    // Absolute error at rounding level; relative error small even
-                    // for the tiny values far from the nearest centre.
-                    let err = (f - x).abs();
-                    assert!(
-                        err <= 1e-14 && err <= 1e-10 * x + 1e-300,
-                        "L={count} z={z}: {f} vs {x}"
-                    );
-                }
-            }
-        }
     }
 
     #[test]

@@ -272,10 +272,14 @@ pub struct Precomputed {
     k: usize,
     m: usize,
     l: usize,
+    /// The observed DoFs.
+    dofs: Vec<usize>,
     /// `H mu`, time-major.
     predicted: DVector<f64>,
     /// Per observed DoF `j`: `Phi^T / noise_j` (`L x m`).
     basis_t: Vec<DMatrix<f64>>,
+    /// `Phi^T` at the observation phases (`L x m`).
+    phi_t: DMatrix<f64>,
     /// `1 / noise_j`.
     inv_noise: Vec<f64>,
     /// `E = Lambda^-1 R^T` (`q x q`).
@@ -358,7 +362,6 @@ impl Precomputed {
         let cond = cond_t.transpose();
         let log_det_noise: f64 = obs.noise.iter().map(|v| m as f64 * v.ln()).sum();
         let log_det_m: f64 = lam.diagonal().iter().map(|d| 2.0 * d.ln()).sum();
-        let basis_t: Vec<DMatrix<f64>> = obs.noise.iter().map(|v| phi.transpose() / *v).collect();
 
         // Per-step blocks S_tt = H_t Sigma H_t^T + Sigma_O (k x k), for the product form.
         let mut blocks = vec![DMatrix::<f64>::zeros(k, k); m];
@@ -390,11 +393,13 @@ impl Precomputed {
             }
         }
         Ok(Precomputed {
+            dofs: obs.dofs.clone(),
             k,
             m,
             l,
             predicted,
-            basis_t,
+            basis_t: obs.noise.iter().map(|v| phi.transpose() / *v).collect(),
+            phi_t: phi.transpose(),
             inv_noise: obs.noise.iter().map(|v| 1.0 / v).collect(),
             e,
             cond,
@@ -487,6 +492,21 @@ impl Precomputed {
         let mut mean = self.prior_mean.clone();
         mean.gemv(1.0, &self.cond, &ev.whitened, 1.0);
         mean
+    }
+
+    /// `H w`: the observed DoFs of the trajectory with weights `w` at the observation
+    /// phases, time-major like the observations (`[x_0, y_0, x_1, y_1, …]`).
+    pub fn observed(&self, w: &DVector<f64>) -> Vec<f64> {
+        let (k, m, l) = (self.k, self.m, self.l);
+        let mut out = vec![0.0; m * k];
+        for j in 0..k {
+            let wj = w.rows(self.dofs[j] * l, l);
+            let col = self.phi_t.tr_mul(&wj);
+            for t in 0..m {
+                out[t * k + j] = col[t];
+            }
+        }
+        out
     }
 
     /// The posterior mean `mu + K (values - H mu)`.

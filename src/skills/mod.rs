@@ -20,7 +20,18 @@ use crate::promp::condition::{ConditionError, Gaussian, Observed, Precomputed};
 use crate::promp::{Basis, Trajectory};
 use nalgebra::{DMatrix, DVector};
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// Number of intervals of an adapted mean path: it is evaluated at the phases
+/// `i / PATH_INTERVALS`, `i = 0 … PATH_INTERVALS` (motion interpolates between them; at
+/// 100 the interpolated path stays within 0.01 mm and 0.01° of the exact mean on the
+/// examples).
+pub const PATH_INTERVALS: usize = 100;
+
+/// The phases at which an adapted mean path is evaluated.
+pub fn path_phases() -> impl ExactSizeIterator<Item = f64> {
+    (0..PATH_INTERVALS + 1).map(|i| i as f64 / PATH_INTERVALS as f64)
+}
 
 /// Which noise level a precomputation uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -43,6 +54,7 @@ pub struct SkillModel {
     /// Indices of the observed DoFs (`px`, `py`) in the state.
     pub observed_dofs: [usize; 2],
     cache: Mutex<HashMap<(usize, usize, Purpose), Arc<Precomputed>>>,
+    path_basis: OnceLock<DMatrix<f64>>,
 }
 
 impl SkillModel {
@@ -73,7 +85,17 @@ impl SkillModel {
             components,
             observed_dofs,
             cache: Mutex::new(HashMap::new()),
+            path_basis: OnceLock::new(),
         }
+    }
+
+    /// The basis rows at [`path_phases`] (`PATH_INTERVALS + 1` x `L`), the same for every
+    /// cut: an adapted mean path is this matrix times the weights.
+    pub fn path_basis(&self) -> &DMatrix<f64> {
+        self.path_basis.get_or_init(|| {
+            let phases: Vec<f64> = path_phases().collect();
+            self.trajectory.basis.matrix(&phases)
+        })
     }
 
     /// Index of the component called `name`.

@@ -83,8 +83,8 @@ pub struct CutDistribution {
     /// Phases where the cutting segment begins and ends (`[z_s, z_e]`).
     pub cut_phases: [f64; 2],
     /// Knots `[phase, program time (s)]` of the piecewise-linear phase-to-time mapping:
-    /// the phases at which carvec evaluated the mean path (one every
-    /// [`crate::compile::adapt::PATH_STEP`] s), from phase 0 to 1.
+    /// the phases at which carvec evaluated the mean path
+    /// ([`crate::skills::path_phases`]), from phase 0 to 1.
     pub phase_to_time: Vec<[f64; 2]>,
     /// The cut's local frame in the robot base frame (m), `plane_offset` included (the
     /// frame is lowered by it along its z-axis).
