@@ -19,7 +19,7 @@
 //! 6. Place: the cut's local frame on the workpiece, the workpiece in the robot base
 //!    frame as the program header says.
 
-use super::timing::PhaseClock;
+use super::timing::{rate_excess, PhaseClock};
 use crate::drawing::{Cut, Settings};
 use crate::geom::sample::{sample, Observations};
 use crate::motion::{CutPath, Pose};
@@ -139,18 +139,21 @@ pub fn adapt_cut(
     let c = &lib.components[component];
     let length = cut.curve.length();
     let total = c.duration.mean;
-    let cutting = match cut.overrides.speed {
+    let mut cutting = match cut.overrides.speed {
         Some(v) => length / v,
         None => (c.cut_end - c.cut_start) * total * length / c.cut_length.mean,
     };
-    let clock = PhaseClock::new(
-        c.cut_start * total,
-        cutting,
-        (1.0 - c.cut_end) * total,
-        c.cut_start,
-        c.cut_end,
-    );
-    let times: Vec<f64> = path_phases().map(|z| clock.time(z)).collect();
+    let clock_for = |cutting: f64| {
+        PhaseClock::new(
+            c.cut_start * total,
+            cutting,
+            (1.0 - c.cut_end) * total,
+            c.cut_start,
+            c.cut_end,
+        )
+    };
+    let mut clock = clock_for(cutting);
+    let mut times: Vec<f64> = path_phases().map(|z| clock.time(z)).collect();
     let l = model.trajectory.basis.len();
     let w = DMatrixView::from_slice(weights.as_slice(), l, model.trajectory.dofs);
     let states = model.path_basis() * w; // (PATH_INTERVALS + 1) x D
@@ -182,6 +185,47 @@ pub fn adapt_cut(
         }
         last_q = Some(q);
         poses.push(Pose::new(world.translation.vector, q));
+    }
+    // The poses sit at fixed phases; only their times depend on the clock, so the
+    // cutting time's floor (see `super::timing`) just re-times them. A longer cutting
+    // time is kept only if it lowers the excess over the whole path (with limits far
+    // below what the skill needs, stretching the cut would only move the peak into the
+    // approach or retract).
+    if cut.overrides.speed.is_none() {
+        let excess = |clock: &PhaseClock, times: &[f64], whole: bool| {
+            let window = if whole {
+                (0.0, f64::INFINITY)
+            } else {
+                (clock.cut_start(), clock.cut_end())
+            };
+            rate_excess(times, &poses, &settings.limits, window)
+        };
+        if excess(&clock, &times, false) > 1.0 {
+            let mut best = (excess(&clock, &times, true), cutting);
+            let mut trial = cutting;
+            for _ in 0..4 {
+                let c = clock_for(trial);
+                let t: Vec<f64> = path_phases().map(|z| c.time(z)).collect();
+                let in_cut = excess(&c, &t, false);
+                if trial != cutting {
+                    let whole = excess(&c, &t, true);
+                    if whole < best.0 {
+                        best = (whole, trial);
+                    }
+                }
+                if in_cut <= 1.0 {
+                    break;
+                }
+                trial *= in_cut * 1.02;
+            }
+            if best.1 != cutting {
+                cutting = best.1;
+                clock = clock_for(cutting);
+                for (t, z) in times.iter_mut().zip(path_phases()) {
+                    *t = clock.time(z);
+                }
+            }
+        }
     }
     let depth = deepest(&below);
     let deviation = deviation(&conditioning, &weights, &obs);
