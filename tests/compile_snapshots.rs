@@ -1,6 +1,6 @@
 //! Every example and every standard pattern (its doc comment's `Example:` call) compiles
-//! with the built-in library to a `.traj` that is parsed back and checked, and matches
-//! an insta snapshot of that file.
+//! without a warning with the built-in library to a `.traj` that is parsed back and
+//! checked, and matches an insta snapshot of that file.
 //!
 //! Checks on the parsed file: times start at 0 and step by the declared period; unit
 //! quaternions without sign flips; every sample of a cutting segment within 0.5 mm of
@@ -54,6 +54,13 @@ fn compile_traj(name: &str, source: &str, d: &Drawing) -> (String, Parsed) {
         .map(|d| d.message.as_str())
         .collect();
     let c = compiled.unwrap_or_else(|| panic!("{name} does not compile: {errors:?}"));
+    // What the docs show makers compiles cleanly: no cut unlike the demonstrations, none
+    // cutting only air.
+    let warnings: Vec<String> = diags
+        .iter()
+        .map(|d| format!("{}: {}", d.code.id, d.message))
+        .collect();
+    assert!(warnings.is_empty(), "{name} warns: {warnings:#?}");
     let program = Program {
         trajectory: &c.trajectory,
         meta: &c.meta,
