@@ -279,3 +279,91 @@ fn deviation(pre: &Precomputed, w: &DVector<f64>, obs: &Observations) -> f64 {
         .map(|(y, p)| ((y[0] - p.x).powi(2) + (y[1] - p.y).powi(2)).sqrt())
         .fold(0.0, f64::max)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::evaluate_source;
+    use crate::library::builtin::builtin_model;
+    use crate::motion::interp::CutInterp;
+
+    /// The phase at time `t` of a clock (bisection: the clock is strictly increasing).
+    fn phase_at(clock: &PhaseClock, t: f64) -> f64 {
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if clock.time(mid) < t {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// Motion interpolates a cut's 101 poses; at the 100 Hz output times that stays close
+    /// to the exact adapted mean, and the angular acceleration it adds is small (SLERP
+    /// between poses made the angular velocity jump at every pose).
+    #[test]
+    fn interpolated_paths_follow_the_exact_mean() {
+        let model = builtin_model();
+        let mut worst = (0.0f64, 0.0f64, 0.0f64);
+        for (name, src) in [
+            ("rope", include_str!("../../examples/rope.carve")),
+            ("flower", include_str!("../../examples/flower.carve")),
+        ] {
+            let ev = evaluate_source(&format!("{name}.carve"), src, None);
+            let d = ev.drawing.expect("the example evaluates");
+            for (k, cut) in d.cuts.iter().enumerate() {
+                let a = adapt_cut(cut, k, &d.settings, model).expect("adapts");
+                let place = cut_frame(&d.settings, &a.observations);
+                let tilt =
+                    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), cut.overrides.tool_tilt);
+                let exact = |t: f64| {
+                    let y = model.trajectory.state(&a.weights, phase_at(&a.clock, t));
+                    let mut local = state_to_pose(y.as_slice());
+                    local.translation.z += cut.overrides.plane_offset;
+                    local.rotation *= tilt;
+                    place * local
+                };
+                let interp = CutInterp::new(&a.path);
+                let dt = 0.01;
+                let n = (a.clock.duration() / dt) as usize;
+                let rate = |q0: &UnitQuaternion<f64>, q1: &UnitQuaternion<f64>| {
+                    (q0.inverse() * q1).scaled_axis() / dt
+                };
+                let (mut prev, mut prev_exact) = (None, None);
+                let mut peak = (0.0f64, 0.0f64);
+                for i in 0..n {
+                    let t = i as f64 * dt;
+                    let (p, q) = (interp.pose(t), exact(t));
+                    worst.0 = worst.0.max((p.position - q.translation.vector).norm());
+                    worst.1 = worst.1.max(p.orientation.angle_to(&q.rotation));
+                    let w = rate(&p.orientation, &interp.pose(t + dt).orientation);
+                    let we = rate(&q.rotation, &exact(t + dt).rotation);
+                    if let (Some(pw), Some(pe)) = (prev, prev_exact) {
+                        let (acc, acc_exact): (Vector3<f64>, Vector3<f64>) = (w - pw, we - pe);
+                        peak.0 = peak.0.max(acc.norm() / dt);
+                        peak.1 = peak.1.max(acc_exact.norm() / dt);
+                    }
+                    prev = Some(w);
+                    prev_exact = Some(we);
+                }
+                worst.2 = worst.2.max(peak.0 - peak.1);
+            }
+        }
+        eprintln!(
+            "interpolated vs exact mean: {:.4} mm, {:.4}°, peak angular acceleration {:+.2} rad/s²",
+            worst.0 * 1e3,
+            worst.1.to_degrees(),
+            worst.2
+        );
+        assert!(worst.0 < 0.02e-3, "position off by {} m", worst.0);
+        assert!(
+            worst.1 < 0.02f64.to_radians(),
+            "orientation off by {} rad",
+            worst.1
+        );
+        assert!(worst.2 < 0.5, "interpolation adds {} rad/s²", worst.2);
+    }
+}

@@ -14,7 +14,7 @@
 
 pub mod check;
 pub mod format;
-mod interp;
+pub(crate) mod interp;
 mod quintic;
 mod sample;
 pub mod travel;
