@@ -9,126 +9,35 @@
 //! with `_` are exempt.
 
 use crate::diag::{codes, Diagnostic};
-use crate::syntax::ast::{
-    Block, CallArg, Expr, ExprKind, Geometry, Program, Stmt, StmtKind, Transform,
-};
+use crate::syntax::ast::{Block, Expr, ExprKind, Program, Stmt, StmtKind};
+use crate::syntax::visit::{walk_block, walk_expr, walk_stmt_blocks, Visit};
 use std::collections::HashMap;
 
 /// Where each name is mentioned, as sorted byte offsets.
 #[derive(Default)]
 struct Uses<'a>(HashMap<&'a str, Vec<u32>>);
 
-impl<'a> Uses<'a> {
+impl Uses<'_> {
     fn any_in(&self, name: &str, from: u32, to: u32) -> bool {
         self.0.get(name).is_some_and(|v| {
             let i = v.partition_point(|&o| o < from);
             v.get(i).is_some_and(|&o| o < to)
         })
     }
+}
 
-    fn expr(&mut self, e: &'a Expr) {
-        match &e.node {
-            ExprKind::Var(n) => self.0.entry(n.as_str()).or_default().push(e.span.start),
-            ExprKind::Tuple(xs) | ExprKind::List(xs) => xs.iter().for_each(|x| self.expr(x)),
-            ExprKind::Call { args, .. } => args.iter().for_each(|x| self.expr(x)),
-            ExprKind::Unary { operand, .. } => self.expr(operand),
-            ExprKind::Binary { lhs, rhs, .. } => {
-                self.expr(lhs);
-                self.expr(rhs);
-            }
-            ExprKind::Field { base, .. } => self.expr(base),
-            ExprKind::Number { .. } | ExprKind::Bool(_) | ExprKind::Str(_) | ExprKind::Error => {}
+impl<'a> Visit<'a> for Uses<'a> {
+    fn visit_expr(&mut self, e: &'a Expr) {
+        if let ExprKind::Var(n) = &e.node {
+            self.0.entry(n.as_str()).or_default().push(e.span.start);
         }
+        walk_expr(self, e);
     }
+}
 
-    fn block(&mut self, b: &'a Block) {
-        b.stmts.iter().for_each(|s| self.stmt(s));
-    }
-
-    fn stmt(&mut self, s: &'a Stmt) {
-        match &s.node {
-            StmtKind::Settings { args, .. } => args.iter().for_each(|a| self.expr(&a.value)),
-            StmtKind::Let { value, .. } => self.expr(value),
-            StmtKind::For {
-                start,
-                end,
-                step,
-                body,
-                ..
-            } => {
-                self.expr(start);
-                self.expr(end);
-                if let Some(st) = step {
-                    self.expr(st);
-                }
-                self.block(body);
-            }
-            StmtKind::If {
-                cond,
-                then,
-                otherwise,
-            } => {
-                self.expr(cond);
-                self.block(then);
-                if let Some(b) = otherwise {
-                    self.block(b);
-                }
-            }
-            StmtKind::Pattern { params, body, .. } => {
-                params
-                    .iter()
-                    .filter_map(|p| p.default.as_ref())
-                    .for_each(|d| self.expr(d));
-                self.block(body);
-            }
-            StmtKind::Call { args, .. } => args.iter().for_each(|a| match a {
-                CallArg::Positional(e) => self.expr(e),
-                CallArg::Named(n) => self.expr(&n.value),
-            }),
-            StmtKind::Transform { transform, body } => {
-                match &transform.node {
-                    Transform::Translate(e) => self.expr(e),
-                    Transform::Rotate { angle: a, about }
-                    | Transform::Mirror { angle: a, about } => {
-                        self.expr(a);
-                        about.iter().for_each(|e| self.expr(e));
-                    }
-                    Transform::Scale { factor, about } => {
-                        self.expr(factor);
-                        about.iter().for_each(|e| self.expr(e));
-                    }
-                }
-                self.block(body);
-            }
-            StmtKind::Cut {
-                geometry,
-                overrides,
-            } => {
-                match &geometry.node {
-                    Geometry::Line { from, to } => {
-                        [from, to].into_iter().for_each(|e| self.expr(e))
-                    }
-                    Geometry::ArcCenter {
-                        center,
-                        radius,
-                        start,
-                        end,
-                        ..
-                    } => [center, radius, start, end]
-                        .into_iter()
-                        .for_each(|e| self.expr(e)),
-                    Geometry::ArcPoints {
-                        from, to, radius, ..
-                    } => [from, to, radius].into_iter().for_each(|e| self.expr(e)),
-                    Geometry::Polyline(e) => self.expr(e),
-                    Geometry::Error => {}
-                }
-                overrides.iter().for_each(|a| self.expr(&a.value));
-            }
-            StmtKind::Block(b) => self.block(b),
-            StmtKind::Units(_) | StmtKind::Skills(_) | StmtKind::Use { .. } | StmtKind::Error => {}
-        }
-    }
+/// Names starting with `_` are exempt.
+fn skip(name: &str) -> bool {
+    name.starts_with('_')
 }
 
 fn unused(name: &crate::span::Spanned<String>, what: &str, param: bool) -> Diagnostic {
@@ -145,7 +54,7 @@ fn unused(name: &crate::span::Spanned<String>, what: &str, param: bool) -> Diagn
 /// Warnings about unused variables and parameters of one file.
 pub fn unused_names(program: &Program) -> Vec<Diagnostic> {
     let mut uses = Uses::default();
-    program.items.iter().for_each(|s| uses.stmt(s));
+    uses.visit_program(program);
     uses.0.values_mut().for_each(|v| v.sort_unstable());
     let patterns: Vec<(u32, u32)> = program
         .items
@@ -154,7 +63,6 @@ pub fn unused_names(program: &Program) -> Vec<Diagnostic> {
         .map(|s| (s.span.start, s.span.end))
         .collect();
     let mut out = Vec::new();
-    let skip = |n: &str| n.starts_with('_');
     // Top level: used later in the file or anywhere in a pattern of the file.
     for s in &program.items {
         if let StmtKind::Let { name, .. } = &s.node {
@@ -165,47 +73,50 @@ pub fn unused_names(program: &Program) -> Vec<Diagnostic> {
             }
         }
     }
-    let mut stack: Vec<&Block> = Vec::new();
+    // Parameters: used in the body or a later default.
     for s in &program.items {
-        if let StmtKind::Pattern { params, body, .. } = &s.node {
+        if let StmtKind::Pattern { params, .. } = &s.node {
             for p in params {
                 if !skip(&p.name.node) && !uses.any_in(&p.name.node, p.name.span.end, s.span.end) {
                     out.push(unused(&p.name, "parameter", true));
                 }
             }
-            stack.push(body);
         }
-        push_blocks(s, &mut stack);
     }
-    // Lets inside blocks: used later in the same block.
-    while let Some(b) = stack.pop() {
-        for s in &b.stmts {
-            if let StmtKind::Let { name, .. } = &s.node {
-                if !skip(&name.node) && !uses.any_in(&name.node, name.span.end, b.span.end) {
-                    out.push(unused(name, "variable", false));
-                }
-            }
-            push_blocks(s, &mut stack);
-        }
+    // Lets inside blocks (pattern bodies included): used later in the same block.
+    let mut blocks = BlockLets {
+        uses: &uses,
+        out: &mut out,
+    };
+    for s in &program.items {
+        walk_stmt_blocks(&mut blocks, s);
     }
     out
 }
 
-/// Pushes the blocks directly inside `s` (not a pattern's body at top level, which the
-/// caller handles).
-fn push_blocks<'a>(s: &'a Stmt, stack: &mut Vec<&'a Block>) {
-    match &s.node {
-        StmtKind::For { body, .. } | StmtKind::Transform { body, .. } | StmtKind::Block(body) => {
-            stack.push(body)
-        }
-        StmtKind::If {
-            then, otherwise, ..
-        } => {
-            stack.push(then);
-            if let Some(b) = otherwise {
-                stack.push(b);
+/// Checks the `let`s of every block against the uses later in that block.
+struct BlockLets<'u, 'a> {
+    uses: &'u Uses<'a>,
+    out: &'u mut Vec<Diagnostic>,
+}
+
+impl<'ast> Visit<'ast> for BlockLets<'_, '_> {
+    fn visit_block(&mut self, b: &'ast Block) {
+        for s in &b.stmts {
+            if let StmtKind::Let { name, .. } = &s.node {
+                if !skip(&name.node) && !self.uses.any_in(&name.node, name.span.end, b.span.end) {
+                    self.out.push(unused(name, "variable", false));
+                }
             }
         }
-        _ => {}
+        walk_block(self, b);
+    }
+
+    fn visit_stmt(&mut self, s: &'ast Stmt) {
+        // A pattern inside a block is an error the evaluator reports (the lint runs
+        // only on programs without errors); its body is not checked.
+        if !matches!(s.node, StmtKind::Pattern { .. }) {
+            walk_stmt_blocks(self, s);
+        }
     }
 }

@@ -3,9 +3,16 @@
 //! One statement per line, nested blocks indented, expressions as S-expressions,
 //! every node followed by its byte span `@start..end`. Numbers are rounded to six
 //! decimals so snapshots do not depend on float printing details.
+//!
+//! The printer is written out by hand rather than on [`super::visit::Visit`]: every
+//! node prints in its own shape (an expression is built bottom-up from its operands'
+//! strings, a statement prints its expressions inline on its own line and a `k=v` list
+//! or `else` between its blocks), so a visitor's uniform descent would hold none of
+//! it. [`has_error_nodes`], a plain search, is a visitor.
 
 use super::ast::*;
-use crate::span::Span;
+use super::visit::{walk_expr, walk_geometry, walk_stmt, Visit};
+use crate::span::{Span, Spanned};
 use std::fmt::Write;
 
 /// The text form of a whole program.
@@ -261,100 +268,33 @@ pub fn expr(e: &Expr) -> String {
 
 /// True if the program holds an `Error` node anywhere (statement, geometry or expression).
 pub fn has_error_nodes(program: &Program) -> bool {
-    program.items.iter().any(stmt_has_error)
+    let mut found = FindError(false);
+    found.visit_program(program);
+    found.0
 }
 
-fn block_has_error(b: &Block) -> bool {
-    b.stmts.iter().any(stmt_has_error)
-}
+/// Sets its flag at the first `Error` node and stops descending.
+struct FindError(bool);
 
-fn named_have_error(args: &[NamedArg]) -> bool {
-    args.iter().any(|a| expr_has_error(&a.value))
-}
-
-fn opt_has_error(e: &Option<Expr>) -> bool {
-    e.as_ref().is_some_and(expr_has_error)
-}
-
-fn stmt_has_error(s: &Stmt) -> bool {
-    match &s.node {
-        StmtKind::Error => true,
-        StmtKind::Units(_) | StmtKind::Skills(_) | StmtKind::Use { .. } => false,
-        StmtKind::Settings { args, .. } => named_have_error(args),
-        StmtKind::Let { value, .. } => expr_has_error(value),
-        StmtKind::For {
-            start,
-            end,
-            step,
-            body,
-            ..
-        } => {
-            expr_has_error(start)
-                || expr_has_error(end)
-                || opt_has_error(step)
-                || block_has_error(body)
+impl<'ast> Visit<'ast> for FindError {
+    fn visit_stmt(&mut self, s: &'ast Stmt) {
+        self.0 |= matches!(s.node, StmtKind::Error);
+        if !self.0 {
+            walk_stmt(self, s);
         }
-        StmtKind::If {
-            cond,
-            then,
-            otherwise,
-        } => {
-            expr_has_error(cond)
-                || block_has_error(then)
-                || otherwise.as_ref().is_some_and(block_has_error)
-        }
-        StmtKind::Pattern { params, body, .. } => {
-            params.iter().any(|p| opt_has_error(&p.default)) || block_has_error(body)
-        }
-        StmtKind::Call { args, .. } => args.iter().any(|a| match a {
-            CallArg::Positional(e) => expr_has_error(e),
-            CallArg::Named(n) => expr_has_error(&n.value),
-        }),
-        StmtKind::Transform { transform, body } => {
-            let t = match &transform.node {
-                Transform::Translate(d) => expr_has_error(d),
-                Transform::Rotate { angle, about } | Transform::Mirror { angle, about } => {
-                    expr_has_error(angle) || opt_has_error(about)
-                }
-                Transform::Scale { factor, about } => {
-                    expr_has_error(factor) || opt_has_error(about)
-                }
-            };
-            t || block_has_error(body)
-        }
-        StmtKind::Cut {
-            geometry,
-            overrides,
-        } => {
-            let g = match &geometry.node {
-                Geometry::Error => true,
-                Geometry::Line { from, to } => expr_has_error(from) || expr_has_error(to),
-                Geometry::ArcCenter {
-                    center,
-                    radius,
-                    start,
-                    end,
-                    ..
-                } => [center, radius, start, end].into_iter().any(expr_has_error),
-                Geometry::ArcPoints {
-                    from, to, radius, ..
-                } => [from, to, radius].into_iter().any(expr_has_error),
-                Geometry::Polyline(p) => expr_has_error(p),
-            };
-            g || named_have_error(overrides)
-        }
-        StmtKind::Block(b) => block_has_error(b),
     }
-}
 
-fn expr_has_error(e: &Expr) -> bool {
-    match &e.node {
-        ExprKind::Error => true,
-        ExprKind::Number { .. } | ExprKind::Bool(_) | ExprKind::Str(_) | ExprKind::Var(_) => false,
-        ExprKind::Tuple(items) | ExprKind::List(items) => items.iter().any(expr_has_error),
-        ExprKind::Call { args, .. } => args.iter().any(expr_has_error),
-        ExprKind::Unary { operand, .. } => expr_has_error(operand),
-        ExprKind::Binary { lhs, rhs, .. } => expr_has_error(lhs) || expr_has_error(rhs),
-        ExprKind::Field { base, .. } => expr_has_error(base),
+    fn visit_geometry(&mut self, g: &'ast Spanned<Geometry>) {
+        self.0 |= matches!(g.node, Geometry::Error);
+        if !self.0 {
+            walk_geometry(self, g);
+        }
+    }
+
+    fn visit_expr(&mut self, e: &'ast Expr) {
+        self.0 |= matches!(e.node, ExprKind::Error);
+        if !self.0 {
+            walk_expr(self, e);
+        }
     }
 }

@@ -13,6 +13,7 @@
 
 use super::ast::*;
 use super::lexer::Token;
+use super::visit::{blocks_mut, walk_expr, walk_stmt_head, Visit};
 use crate::diag::{codes, Diagnostic};
 use crate::span::{Span, Spanned};
 
@@ -96,89 +97,10 @@ pub fn limit_depth(program: &mut Program, diagnostics: &mut Vec<Diagnostic>) {
     }
 }
 
-fn block(b: &mut Block, diagnostics: &mut Vec<Diagnostic>) {
-    for s in &mut b.stmts {
-        stmt(s, diagnostics);
-    }
-}
-
 fn stmt(s: &mut Stmt, diagnostics: &mut Vec<Diagnostic>) {
-    let mut exprs: Vec<&Expr> = Vec::new();
-    let mut blocks: Vec<&mut Block> = Vec::new();
-    match &mut s.node {
-        StmtKind::Settings { args, .. } => exprs.extend(args.iter().map(|a| &a.value)),
-        StmtKind::Let { value, .. } => exprs.push(value),
-        StmtKind::For {
-            start,
-            end,
-            step,
-            body,
-            ..
-        } => {
-            exprs.extend([&*start, &*end]);
-            exprs.extend(step.as_ref());
-            blocks.push(body);
-        }
-        StmtKind::If {
-            cond,
-            then,
-            otherwise,
-        } => {
-            exprs.push(cond);
-            blocks.push(then);
-            blocks.extend(otherwise.as_mut());
-        }
-        StmtKind::Pattern { params, body, .. } => {
-            exprs.extend(params.iter().filter_map(|p| p.default.as_ref()));
-            blocks.push(body);
-        }
-        StmtKind::Call { args, .. } => exprs.extend(args.iter().map(|a| match a {
-            CallArg::Positional(e) => e,
-            CallArg::Named(n) => &n.value,
-        })),
-        StmtKind::Transform { transform, body } => {
-            match &transform.node {
-                Transform::Translate(d) => exprs.push(d),
-                Transform::Rotate { angle, about } | Transform::Mirror { angle, about } => {
-                    exprs.push(angle);
-                    exprs.extend(about.as_ref());
-                }
-                Transform::Scale { factor, about } => {
-                    exprs.push(factor);
-                    exprs.extend(about.as_ref());
-                }
-            }
-            blocks.push(body);
-        }
-        StmtKind::Cut {
-            geometry,
-            overrides,
-        } => {
-            match &geometry.node {
-                Geometry::Line { from, to } => exprs.extend([from, to]),
-                Geometry::ArcCenter {
-                    center,
-                    radius,
-                    start,
-                    end,
-                    ..
-                } => exprs.extend([center, radius, start, end]),
-                Geometry::ArcPoints {
-                    from, to, radius, ..
-                } => exprs.extend([from, to, radius]),
-                Geometry::Polyline(p) => exprs.push(p),
-                Geometry::Error => {}
-            }
-            exprs.extend(overrides.iter().map(|a| &a.value));
-        }
-        StmtKind::Block(b) => blocks.push(b),
-        StmtKind::Units(_) | StmtKind::Skills(_) | StmtKind::Use { .. } | StmtKind::Error => {}
-    }
-    let too_deep = exprs
-        .iter()
-        .find(|e| depth(e, 0) > MAX_EXPR_DEPTH)
-        .map(|e| e.span);
-    if let Some(span) = too_deep {
+    let mut heads = FirstTooDeep(None);
+    walk_stmt_head(&mut heads, s);
+    if let Some(span) = heads.0 {
         diagnostics.push(
             Diagnostic::error(
                 codes::TOO_COMPLEX,
@@ -188,33 +110,48 @@ fn stmt(s: &mut Stmt, diagnostics: &mut Vec<Diagnostic>) {
             .with_primary_label("this expression")
             .with_help("split it over several `let` statements"),
         );
-        drop(blocks);
         *s = Spanned::new(StmtKind::Error, s.span);
         return;
     }
-    for b in blocks {
-        block(b, diagnostics);
+    for b in blocks_mut(&mut s.node) {
+        for s in &mut b.stmts {
+            stmt(s, diagnostics);
+        }
     }
 }
 
-/// Depth of `e`, stopping early once past the limit (so the walk stays shallow).
-fn depth(e: &Expr, at: usize) -> usize {
-    if at > MAX_EXPR_DEPTH {
-        return at;
-    }
-    let next = at + 1;
-    match &e.node {
-        ExprKind::Number { .. }
-        | ExprKind::Bool(_)
-        | ExprKind::Str(_)
-        | ExprKind::Var(_)
-        | ExprKind::Error => next,
-        ExprKind::Tuple(items) | ExprKind::List(items) => {
-            items.iter().map(|i| depth(i, next)).max().unwrap_or(next)
+/// Given a statement's head, the span of its first expression nested too deeply. It
+/// looks at the statement's own expressions only, not into nested blocks (those are
+/// statements of their own) nor into subexpressions (the depth of an expression
+/// includes theirs).
+struct FirstTooDeep(Option<Span>);
+
+impl<'ast> Visit<'ast> for FirstTooDeep {
+    fn visit_expr(&mut self, e: &'ast Expr) {
+        if self.0.is_none() {
+            let mut d = Depth { at: 0, max: 0 };
+            d.visit_expr(e);
+            if d.max > MAX_EXPR_DEPTH {
+                self.0 = Some(e.span);
+            }
         }
-        ExprKind::Call { args, .. } => args.iter().map(|i| depth(i, next)).max().unwrap_or(next),
-        ExprKind::Unary { operand, .. } => depth(operand, next),
-        ExprKind::Binary { lhs, rhs, .. } => depth(lhs, next).max(depth(rhs, next)),
-        ExprKind::Field { base, .. } => depth(base, next),
+    }
+}
+
+/// The depth of an expression: the most nodes on a path from it to a leaf, counted
+/// only up to one past the limit (so the walk itself stays shallow).
+struct Depth {
+    at: usize,
+    max: usize,
+}
+
+impl<'ast> Visit<'ast> for Depth {
+    fn visit_expr(&mut self, e: &'ast Expr) {
+        self.at += 1;
+        self.max = self.max.max(self.at);
+        if self.at <= MAX_EXPR_DEPTH {
+            walk_expr(self, e);
+        }
+        self.at -= 1;
     }
 }

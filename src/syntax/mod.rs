@@ -17,6 +17,7 @@ pub mod layout;
 pub mod lexer;
 pub mod limits;
 mod parser;
+pub mod visit;
 
 use crate::diag::Diagnostic;
 use crate::span::{FileId, Span};

@@ -21,6 +21,7 @@
 use super::walk::Walker;
 use crate::span::Span;
 use crate::syntax::ast::{Program, Section};
+use crate::syntax::visit::Visit;
 use std::ops::Range;
 
 /// What kind of name a definition binds.
@@ -163,8 +164,11 @@ impl Index {
             out: Index::default(),
             refs: Vec::new(),
             owner: None,
+            scope_end: program.span.end,
+            top: true,
+            params_end: program.span.end,
         };
-        w.stmts(&program.items, program.span.end, true);
+        w.visit_program(program);
         let refs = std::mem::take(&mut w.refs);
         for r in refs {
             let def = w.out.resolve(&r.name, r.pos);

@@ -6,8 +6,11 @@
 use super::index::{Def, DefKind, Index, Occurrence, Role, StmtSite, StmtSiteKind};
 use crate::span::Span;
 use crate::syntax::ast::{
-    Block, CallArg, Expr, ExprKind, Geometry, NamedArg, Section, SkillsSource, Stmt, StmtKind,
-    Transform, UseItems,
+    Block, Expr, ExprKind, Ident, NamedArg, Param, Section, SkillsSource, Stmt, StmtKind, UseItems,
+};
+use crate::syntax::visit::{
+    walk_block, walk_expr, walk_named_arg, walk_param, walk_stmt_blocks, walk_stmt_head, ArgSite,
+    Visit,
 };
 use std::ops::Range;
 
@@ -25,9 +28,35 @@ pub(super) struct Walker<'t> {
     pub(super) out: Index,
     pub(super) refs: Vec<PendingRef>,
     pub(super) owner: Option<usize>,
+    /// The end of the innermost scope: the enclosing block, or the file.
+    pub(super) scope_end: u32,
+    /// True at the top level of the file.
+    pub(super) top: bool,
+    /// The end of the body of the pattern whose parameters are being walked.
+    pub(super) params_end: u32,
 }
 
 impl Walker<'_> {
+    /// The value of a setting; a bare name after `skill=` is a skill unless bound.
+    fn value_of(&mut self, a: &NamedArg) {
+        match &a.value.node {
+            ExprKind::Var(n) if a.name.node == "skill" => {
+                let at = self.occ(a.value.span, n, Role::SkillName);
+                self.refs.push(PendingRef {
+                    at,
+                    name: n.clone(),
+                    pos: a.value.span.start,
+                    skill: true,
+                });
+            }
+            _ => walk_named_arg(self, a),
+        }
+    }
+
+    fn site(&mut self, s: &Stmt, kind: StmtSiteKind) {
+        self.out.sites.push(StmtSite { span: s.span, kind });
+    }
+
     fn occ(&mut self, span: Span, name: &str, role: Role) -> usize {
         self.out.occurrences.push(Occurrence {
             span,
@@ -56,192 +85,10 @@ impl Walker<'_> {
         self.occ(name.span, &name.node, Role::Def(i));
     }
 
-    pub(super) fn stmts(&mut self, stmts: &[Stmt], scope_end: u32, top: bool) {
-        for s in stmts {
-            self.stmt(s, scope_end, top);
-        }
-    }
-
-    fn block(&mut self, b: &Block) {
-        self.stmts(&b.stmts, b.span.end, false);
-    }
-
-    fn stmt(&mut self, s: &Stmt, scope_end: u32, top: bool) {
-        match &s.node {
-            StmtKind::Units(_) => {}
-            StmtKind::Error => self.half_typed_let(s, scope_end, top),
-            StmtKind::Skills(src) => {
-                if let SkillsSource::File(p) = src {
-                    self.out.sites.push(StmtSite {
-                        span: s.span,
-                        kind: StmtSiteKind::SkillsFile {
-                            path: p.node.clone(),
-                            path_span: p.span,
-                        },
-                    });
-                }
-            }
-            StmtKind::Settings { section, args } => {
-                for a in args {
-                    let role = match section.node {
-                        Section::Set => Role::Override,
-                        other => Role::Setting(other),
-                    };
-                    self.occ(a.name.span, &a.name.node, role);
-                    self.value_of(a);
-                }
-            }
-            StmtKind::Use { items, path } => {
-                if let UseItems::Names(names) = items {
-                    for n in names {
-                        self.occ(n.span, &n.node, Role::PatternRef);
-                    }
-                }
-                self.out.sites.push(StmtSite {
-                    span: s.span,
-                    kind: StmtSiteKind::Use {
-                        path: path.node.clone(),
-                        path_span: path.span,
-                    },
-                });
-            }
-            StmtKind::Let { name, value } => {
-                self.expr(value);
-                self.def(
-                    name,
-                    DefKind::Let,
-                    s.span.end..scope_end,
-                    top && self.owner.is_none(),
-                );
-            }
-            StmtKind::For {
-                var,
-                start,
-                end,
-                step,
-                body,
-                ..
-            } => {
-                self.expr(start);
-                self.expr(end);
-                if let Some(e) = step {
-                    self.expr(e);
-                }
-                self.def(var, DefKind::LoopVar, body.span.start..body.span.end, false);
-                self.block(body);
-            }
-            StmtKind::If {
-                cond,
-                then,
-                otherwise,
-            } => {
-                self.expr(cond);
-                self.block(then);
-                if let Some(b) = otherwise {
-                    self.block(b);
-                }
-            }
-            StmtKind::Pattern {
-                name, params, body, ..
-            } => {
-                let me = self.out.defs.len();
-                self.def(name, DefKind::Pattern, s.span.start..s.span.end, false);
-                self.out.bodies.push((s.span, me));
-                let saved = self.owner.replace(me);
-                for p in params {
-                    let start = match &p.default {
-                        Some(d) => {
-                            self.expr(d);
-                            d.span.end
-                        }
-                        None => p.name.span.end,
-                    };
-                    self.def(&p.name, DefKind::Param, start..body.span.end, false);
-                }
-                self.stmts(&body.stmts, body.span.end, false);
-                self.owner = saved;
-            }
-            StmtKind::Call {
-                name,
-                args,
-                args_span,
-            } => {
-                self.occ(name.span, &name.node, Role::PatternRef);
-                self.out.sites.push(StmtSite {
-                    span: s.span,
-                    kind: StmtSiteKind::Call {
-                        pattern: name.node.clone(),
-                        args_span: *args_span,
-                    },
-                });
-                for a in args {
-                    match a {
-                        CallArg::Positional(e) => self.expr(e),
-                        CallArg::Named(na) => {
-                            let role = Role::Argument {
-                                pattern: name.node.clone(),
-                            };
-                            self.occ(na.name.span, &na.name.node, role);
-                            self.expr(&na.value);
-                        }
-                    }
-                }
-            }
-            StmtKind::Transform { transform, body } => {
-                match &transform.node {
-                    Transform::Translate(e) => self.expr(e),
-                    Transform::Rotate { angle: a, about }
-                    | Transform::Mirror { angle: a, about }
-                    | Transform::Scale { factor: a, about } => {
-                        self.expr(a);
-                        if let Some(e) = about {
-                            self.expr(e);
-                        }
-                    }
-                }
-                self.block(body);
-            }
-            StmtKind::Cut {
-                geometry,
-                overrides,
-            } => {
-                self.out.sites.push(StmtSite {
-                    span: s.span,
-                    kind: StmtSiteKind::Cut,
-                });
-                match &geometry.node {
-                    Geometry::Line { from, to } => {
-                        self.expr(from);
-                        self.expr(to);
-                    }
-                    Geometry::ArcCenter {
-                        center,
-                        radius,
-                        start,
-                        end,
-                        ..
-                    } => {
-                        for e in [center, radius, start, end] {
-                            self.expr(e);
-                        }
-                    }
-                    Geometry::ArcPoints {
-                        from, to, radius, ..
-                    } => {
-                        for e in [from, to, radius] {
-                            self.expr(e);
-                        }
-                    }
-                    Geometry::Polyline(e) => self.expr(e),
-                    Geometry::Error => {}
-                }
-                for o in overrides {
-                    self.occ(o.name.span, &o.name.node, Role::Override);
-                    self.value_of(o);
-                }
-            }
-            StmtKind::Block(b) => self.block(b),
-        }
+    /// Records the definition of `var` or `let` name, visible over `visible`.
+    fn def_here(&mut self, name: &Ident, kind: DefKind, visible: Range<u32>) {
+        let global = kind == DefKind::Let && self.top && self.owner.is_none();
+        self.def(name, kind, visible, global);
     }
 
     /// A `let name = ...` whose value did not parse still binds `name` (as the evaluator
@@ -278,26 +125,100 @@ impl Walker<'_> {
         let global = top && self.owner.is_none();
         self.def(&ident, DefKind::Let, from..scope_end, global);
     }
+}
 
-    /// The value of a setting; a bare name after `skill=` is a skill unless bound.
-    fn value_of(&mut self, a: &NamedArg) {
-        match &a.value.node {
-            ExprKind::Var(n) if a.name.node == "skill" => {
-                let at = self.occ(a.value.span, n, Role::SkillName);
-                self.refs.push(PendingRef {
-                    at,
-                    name: n.clone(),
-                    pos: a.value.span.start,
-                    skill: true,
-                });
+impl<'ast> Visit<'ast> for Walker<'_> {
+    fn visit_block(&mut self, b: &'ast Block) {
+        let saved = (self.scope_end, self.top);
+        (self.scope_end, self.top) = (b.span.end, false);
+        walk_block(self, b);
+        (self.scope_end, self.top) = saved;
+    }
+
+    fn visit_stmt(&mut self, s: &'ast Stmt) {
+        let saved_owner = self.owner;
+        match &s.node {
+            StmtKind::Error => self.half_typed_let(s, self.scope_end, self.top),
+            StmtKind::Skills(SkillsSource::File(p)) => self.site(
+                s,
+                StmtSiteKind::SkillsFile {
+                    path: p.node.clone(),
+                    path_span: p.span,
+                },
+            ),
+            StmtKind::Use { items, path } => {
+                if let UseItems::Names(names) = items {
+                    for n in names {
+                        self.occ(n.span, &n.node, Role::PatternRef);
+                    }
+                }
+                self.site(
+                    s,
+                    StmtSiteKind::Use {
+                        path: path.node.clone(),
+                        path_span: path.span,
+                    },
+                );
             }
-            _ => self.expr(&a.value),
+            StmtKind::Pattern { name, body, .. } => {
+                let me = self.out.defs.len();
+                self.def(name, DefKind::Pattern, s.span.start..s.span.end, false);
+                self.out.bodies.push((s.span, me));
+                self.owner = Some(me);
+                self.params_end = body.span.end;
+            }
+            StmtKind::Call {
+                name, args_span, ..
+            } => {
+                self.occ(name.span, &name.node, Role::PatternRef);
+                self.site(
+                    s,
+                    StmtSiteKind::Call {
+                        pattern: name.node.clone(),
+                        args_span: *args_span,
+                    },
+                );
+            }
+            StmtKind::Cut { .. } => self.site(s, StmtSiteKind::Cut),
+            _ => {}
+        }
+        walk_stmt_head(self, s);
+        match &s.node {
+            StmtKind::Let { name, .. } => {
+                self.def_here(name, DefKind::Let, s.span.end..self.scope_end)
+            }
+            StmtKind::For { var, body, .. } => {
+                self.def_here(var, DefKind::LoopVar, body.span.start..body.span.end)
+            }
+            _ => {}
+        }
+        walk_stmt_blocks(self, s);
+        self.owner = saved_owner;
+    }
+
+    fn visit_param(&mut self, p: &'ast Param) {
+        walk_param(self, p);
+        let start = p.default.as_ref().map_or(p.name.span.end, |d| d.span.end);
+        self.def(&p.name, DefKind::Param, start..self.params_end, false);
+    }
+
+    fn visit_named_arg(&mut self, a: &'ast NamedArg, site: ArgSite<'ast>) {
+        let role = match site {
+            ArgSite::Setting(Section::Set) | ArgSite::Override => Role::Override,
+            ArgSite::Setting(other) => Role::Setting(other),
+            ArgSite::Call(pattern) => Role::Argument {
+                pattern: pattern.node.clone(),
+            },
+        };
+        self.occ(a.name.span, &a.name.node, role);
+        match site {
+            ArgSite::Call(_) => walk_named_arg(self, a),
+            _ => self.value_of(a),
         }
     }
 
-    fn expr(&mut self, e: &Expr) {
+    fn visit_expr(&mut self, e: &'ast Expr) {
         match &e.node {
-            ExprKind::Number { .. } | ExprKind::Bool(_) | ExprKind::Str(_) | ExprKind::Error => {}
             ExprKind::Var(n) => {
                 let at = self.occ(e.span, n, Role::Var(None));
                 self.refs.push(PendingRef {
@@ -307,26 +228,15 @@ impl Walker<'_> {
                     skill: false,
                 });
             }
-            ExprKind::Tuple(items) | ExprKind::List(items) => {
-                for i in items {
-                    self.expr(i);
-                }
-            }
-            ExprKind::Call { func, args } => {
+            ExprKind::Call { func, .. } => {
                 self.occ(func.span, &func.node, Role::Function);
-                for a in args {
-                    self.expr(a);
-                }
+                walk_expr(self, e);
             }
-            ExprKind::Unary { operand, .. } => self.expr(operand),
-            ExprKind::Binary { lhs, rhs, .. } => {
-                self.expr(lhs);
-                self.expr(rhs);
-            }
-            ExprKind::Field { base, field } => {
-                self.expr(base);
+            ExprKind::Field { field, .. } => {
+                walk_expr(self, e);
                 self.occ(field.span, &field.node, Role::Field);
             }
+            _ => walk_expr(self, e),
         }
     }
 }
