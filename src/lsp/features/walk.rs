@@ -2,6 +2,10 @@
 //! file, recording definitions with the byte ranges where they are visible, name
 //! occurrences with their roles, and the uses of variables to resolve once every
 //! definition is known (a pattern body may read a top-level `let` written below it).
+//!
+//! It is a [`Visit`]or: the descent is the shared one, and the walker only keeps the
+//! scope it is in (the innermost block's end, whether at top level, the pattern that
+//! owns the definitions) and acts at the nodes that define or name something.
 
 use super::index::{Def, DefKind, Index, Occurrence, Role, StmtSite, StmtSiteKind};
 use crate::span::Span;
@@ -66,13 +70,7 @@ impl Walker<'_> {
         self.out.occurrences.len() - 1
     }
 
-    fn def(
-        &mut self,
-        name: &crate::syntax::ast::Ident,
-        kind: DefKind,
-        visible: Range<u32>,
-        global: bool,
-    ) {
+    fn def(&mut self, name: &Ident, kind: DefKind, visible: Range<u32>, global: bool) {
         let i = self.out.defs.len();
         self.out.defs.push(Def {
             name: name.node.clone(),
@@ -85,15 +83,10 @@ impl Walker<'_> {
         self.occ(name.span, &name.node, Role::Def(i));
     }
 
-    /// Records the definition of `var` or `let` name, visible over `visible`.
-    fn def_here(&mut self, name: &Ident, kind: DefKind, visible: Range<u32>) {
-        let global = kind == DefKind::Let && self.top && self.owner.is_none();
-        self.def(name, kind, visible, global);
-    }
-
     /// A `let name = ...` whose value did not parse still binds `name` (as the evaluator
     /// does, poisoned), so its uses below resolve.
-    fn half_typed_let(&mut self, s: &Stmt, scope_end: u32, top: bool) {
+    fn half_typed_let(&mut self, s: &Stmt) {
+        let (scope_end, top) = (self.scope_end, self.top);
         let Some(text) = self.text.get(s.span.range()) else {
             return;
         };
@@ -138,7 +131,7 @@ impl<'ast> Visit<'ast> for Walker<'_> {
     fn visit_stmt(&mut self, s: &'ast Stmt) {
         let saved_owner = self.owner;
         match &s.node {
-            StmtKind::Error => self.half_typed_let(s, self.scope_end, self.top),
+            StmtKind::Error => self.half_typed_let(s),
             StmtKind::Skills(SkillsSource::File(p)) => self.site(
                 s,
                 StmtSiteKind::SkillsFile {
@@ -185,10 +178,11 @@ impl<'ast> Visit<'ast> for Walker<'_> {
         walk_stmt_head(self, s);
         match &s.node {
             StmtKind::Let { name, .. } => {
-                self.def_here(name, DefKind::Let, s.span.end..self.scope_end)
+                let global = self.top && self.owner.is_none();
+                self.def(name, DefKind::Let, s.span.end..self.scope_end, global);
             }
             StmtKind::For { var, body, .. } => {
-                self.def_here(var, DefKind::LoopVar, body.span.start..body.span.end)
+                self.def(var, DefKind::LoopVar, body.span.start..body.span.end, false)
             }
             _ => {}
         }
