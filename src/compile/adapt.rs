@@ -187,43 +187,13 @@ pub fn adapt_cut(
         poses.push(Pose::new(world.translation.vector, q));
     }
     // The poses sit at fixed phases; only their times depend on the clock, so the
-    // cutting time's floor (see `super::timing`) just re-times them. A longer cutting
-    // time is kept only if it lowers the excess over the whole path (with limits far
-    // below what the skill needs, stretching the cut would only move the peak into the
-    // approach or retract).
+    // cutting time's floor (see `super::timing`) just re-times them.
     if cut.overrides.speed.is_none() {
-        let excess = |clock: &PhaseClock, times: &[f64], whole: bool| {
-            let window = if whole {
-                (0.0, f64::INFINITY)
-            } else {
-                (clock.cut_start(), clock.cut_end())
-            };
-            rate_excess(times, &poses, &settings.limits, window)
-        };
-        if excess(&clock, &times, false) > 1.0 {
-            let mut best = (excess(&clock, &times, true), cutting);
-            let mut trial = cutting;
-            for _ in 0..4 {
-                let c = clock_for(trial);
-                let t: Vec<f64> = path_phases().map(|z| c.time(z)).collect();
-                let in_cut = excess(&c, &t, false);
-                if trial != cutting {
-                    let whole = excess(&c, &t, true);
-                    if whole < best.0 {
-                        best = (whole, trial);
-                    }
-                }
-                if in_cut <= 1.0 {
-                    break;
-                }
-                trial *= in_cut * 1.02;
-            }
-            if best.1 != cutting {
-                cutting = best.1;
-                clock = clock_for(cutting);
-                for (t, z) in times.iter_mut().zip(path_phases()) {
-                    *t = clock.time(z);
-                }
+        if let Some(longer) = floored_cutting_time(cutting, &clock_for, &poses, settings) {
+            cutting = longer;
+            clock = clock_for(cutting);
+            for (t, z) in times.iter_mut().zip(path_phases()) {
+                *t = clock.time(z);
             }
         }
     }
@@ -249,6 +219,46 @@ pub fn adapt_cut(
         depth,
         deviation,
     })
+}
+
+/// A longer cutting time if the cut's poses, timed with `cutting` by `clock_for`, go
+/// beyond [`super::timing::RATE_MARGIN`] of the arm's limits in the cutting segment:
+/// stretched by the excess (up to three times), and kept only if it lowers the excess
+/// over the whole path (with limits far below what the skill needs, stretching the cut
+/// would only move the peak into the approach or retract). `None` keeps `cutting`.
+fn floored_cutting_time(
+    cutting: f64,
+    clock_for: &dyn Fn(f64) -> PhaseClock,
+    poses: &[Pose],
+    settings: &Settings,
+) -> Option<f64> {
+    // The excess in the cutting segment and, if asked, over the whole path.
+    let timed = |cutting: f64, whole: bool| {
+        let clock = clock_for(cutting);
+        let times: Vec<f64> = path_phases().map(|z| clock.time(z)).collect();
+        let excess = |window| rate_excess(&times, poses, &settings.limits, window);
+        let in_cut = excess((clock.cut_start(), clock.cut_end()));
+        (in_cut, whole.then(|| excess((0.0, f64::INFINITY))))
+    };
+    let (in_cut, _) = timed(cutting, false);
+    if in_cut <= 1.0 {
+        return None;
+    }
+    let (_, whole) = timed(cutting, true);
+    let mut best = (whole.unwrap_or(f64::INFINITY), None);
+    let mut trial = cutting * in_cut * 1.02;
+    for _ in 0..3 {
+        let (in_cut, whole) = timed(trial, true);
+        let whole = whole.unwrap_or(f64::INFINITY);
+        if whole < best.0 {
+            best = (whole, Some(trial));
+        }
+        if in_cut <= 1.0 {
+            break;
+        }
+        trial *= in_cut * 1.02;
+    }
+    best.1
 }
 
 /// The largest of values sampled at equal phase steps, refined by the vertex of the
