@@ -282,6 +282,23 @@ mod tests {
         assert!((w - Vector3::new(0.0, 1.0, 0.0)).norm() < 1e-9);
     }
 
+    /// A path through `pose(t)` at `times`, all of it the cutting segment.
+    fn timed(times: &[f64], pose: impl Fn(f64) -> Pose) -> CutPath {
+        CutPath {
+            index: 0,
+            times: times.to_vec(),
+            poses: times.iter().map(|&t| pose(t)).collect(),
+            cut_start: 0.0,
+            cut_end: *times.last().unwrap(),
+        }
+    }
+
+    fn assert_passes_through_samples(c: &CutInterp, p: &CutPath) {
+        for (i, &t) in p.times.iter().enumerate() {
+            assert!(c.pose(t).orientation.angle_to(&p.poses[i].orientation) < 1e-12);
+        }
+    }
+
     /// Body angular velocity of `q(t)` by central differences.
     fn rate(c: &CutInterp, t: f64) -> Vector3<f64> {
         let h = 1e-6;
@@ -294,21 +311,10 @@ mod tests {
         // A tool turning about a wandering axis, sampled unevenly.
         let times = [0.0, 0.05, 0.12, 0.2, 0.26, 0.35, 0.41, 0.5];
         let q = |t: f64| UnitQuaternion::from_euler_angles(0.3 * t.sin(), 1.2 * t, -0.8 * t * t);
-        let p = CutPath {
-            index: 0,
-            times: times.to_vec(),
-            poses: times
-                .iter()
-                .map(|&t| Pose::new(Vector3::new(t, 0.0, 0.0), q(t)))
-                .collect(),
-            cut_start: 0.0,
-            cut_end: 0.5,
-        };
+        let p = timed(&times, |t| Pose::new(Vector3::new(t, 0.0, 0.0), q(t)));
         let c = CutInterp::new(&p);
         assert!(c.chart.is_some());
-        for (i, &t) in times.iter().enumerate() {
-            assert!(c.pose(t).orientation.angle_to(&p.poses[i].orientation) < 1e-12);
-        }
+        assert_passes_through_samples(&c, &p);
         // Close to the true orientation between samples.
         for i in 0..=100 {
             let t = 0.005 * f64::from(i);
@@ -347,24 +353,13 @@ mod tests {
     fn a_path_turning_past_the_chart_falls_back_to_slerp() {
         // Five and a half radians about z, one radian per sample.
         let times: Vec<f64> = (0..7).map(|i| f64::from(i) * 0.1).collect();
-        let p = CutPath {
-            index: 0,
-            times: times.clone(),
-            poses: times
-                .iter()
-                .map(|&t| {
-                    let q = UnitQuaternion::from_euler_angles(0.0, 0.0, 9.0 * t);
-                    Pose::new(Vector3::zeros(), q)
-                })
-                .collect(),
-            cut_start: 0.0,
-            cut_end: 0.6,
-        };
+        let p = timed(&times, |t| {
+            let q = UnitQuaternion::from_euler_angles(0.0, 0.0, 9.0 * t);
+            Pose::new(Vector3::zeros(), q)
+        });
         let c = CutInterp::new(&p);
         assert!(c.chart.is_none());
-        for (i, &t) in times.iter().enumerate() {
-            assert!(c.pose(t).orientation.angle_to(&p.poses[i].orientation) < 1e-12);
-        }
+        assert_passes_through_samples(&c, &p);
         let (_, w) = c.end_rotation();
         assert!((w - Vector3::new(0.0, 0.0, 9.0)).norm() < 1e-9);
     }
