@@ -28,6 +28,24 @@ fn table_flags_forced_and_out_of_distribution_cuts() {
     insta::assert_snapshot!("mixed_table", out);
 }
 
+#[test]
+fn slowed_cuts_are_marked_and_counted() {
+    let (code, out, err) = carvec(&["explain", "tests/fixtures/explain/short.carve"]);
+    assert_eq!(code, 0, "{err}");
+    insta::assert_snapshot!("short_table", out);
+    let json = explain_json("tests/fixtures/explain/short.carve");
+    let slowed: Vec<Option<f64>> = json["cuts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["slowed"].as_f64())
+        .collect();
+    assert!(slowed[0].is_some_and(|f| f > 1.0), "{slowed:?}");
+    assert!(slowed[1].is_some_and(|f| f > 1.0), "{slowed:?}");
+    assert_eq!(slowed[2], None);
+    assert_eq!(json["summary"]["slowed"], 2);
+}
+
 fn num(v: &Value) -> f64 {
     v.as_f64().expect("a number")
 }

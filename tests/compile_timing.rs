@@ -46,6 +46,10 @@ fn short_cuts_are_slowed_to_the_arms_limits() {
         assert!(cutting >= proportional * (1.0 - 1e-9), "cut {}", a.index);
         if cutting > proportional * 1.05 {
             stretched += 1;
+            let f = a.slowed.expect("a slowed cut says so");
+            assert!((cutting - proportional * f).abs() < 1e-9, "cut {}", a.index);
+        } else {
+            assert_eq!(a.slowed, None, "cut {}", a.index);
         }
     }
     assert!(
@@ -69,6 +73,7 @@ fn cuts_of_demonstrated_length_keep_the_demonstrated_speed() {
             "cut {}: {cutting} vs {proportional}",
             a.index
         );
+        assert_eq!(a.slowed, None);
     }
 }
 

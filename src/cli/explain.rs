@@ -140,7 +140,11 @@ pub fn table(e: &Explanation, colour: bool) -> String {
             mm(c.depth, 2),
             format!("{:.1}", c.tool_tilt.to_degrees()),
             mm(c.plane_offset, 2),
-            format!("{:.2}", c.duration),
+            format!(
+                "{:.2}{}",
+                c.duration,
+                if c.slowed.is_some() { "+" } else { "" }
+            ),
         ]);
     }
     let ood = |r: usize| r > 0 && e.cuts[r - 1].out_of_distribution;
@@ -177,6 +181,15 @@ fn summary(e: &Explanation) -> String {
         "skill time {:.1} s, of it {:.1} s in the wood (travel not included); library {}",
         s.total_duration, s.total_cutting_time, e.library
     );
+    if s.slowed > 0 {
+        let _ = writeln!(
+            out,
+            "{} cut{} slowed down to stay within the arm's limits (+ after the time: cutting time \
+             stretched, see docs/compile.md#timing)",
+            s.slowed,
+            if s.slowed == 1 { "" } else { "s" },
+        );
+    }
     if !s.not_adapted.is_empty() {
         let list: Vec<String> = s.not_adapted.iter().map(usize::to_string).collect();
         let _ = writeln!(

@@ -59,6 +59,10 @@ pub struct AdaptedCut {
     /// Largest distance in the board plane between the adapted cutting segment and the
     /// drawing (m).
     pub deviation: f64,
+    /// How many times longer the cutting segment was made than its length-scaled timing,
+    /// when the cutting-time floor slowed the cut down to the arm's limits (see
+    /// [`super::timing`]); `None` when it kept the timing.
+    pub slowed: Option<f64>,
     /// The timed path in the robot base frame.
     pub path: CutPath,
 }
@@ -188,8 +192,10 @@ pub fn adapt_cut(
     }
     // The poses sit at fixed phases; only their times depend on the clock, so the
     // cutting time's floor (see `super::timing`) just re-times them.
+    let mut slowed = None;
     if cut.overrides.speed.is_none() {
         if let Some(longer) = floored_cutting_time(cutting, &clock_for, &poses, settings) {
+            slowed = Some(longer / cutting);
             cutting = longer;
             clock = clock_for(cutting);
             for (t, z) in times.iter_mut().zip(path_phases()) {
@@ -218,6 +224,7 @@ pub fn adapt_cut(
         length,
         depth,
         deviation,
+        slowed,
     })
 }
 

@@ -143,6 +143,9 @@ pub struct CutFacts {
     pub cutting_time: f64,
     /// Largest distance in the board plane between the adapted cut and the drawing (m).
     pub deviation: f64,
+    /// How many times longer the cutting segment was made to stay within the arm's
+    /// limits (`None`: timed from the demonstrations or the cut's `speed`).
+    pub slowed: Option<f64>,
     /// The cut's local frame.
     pub frame: Frames,
     /// The observations conditioned on (the cut's `samples`).
@@ -164,6 +167,8 @@ pub struct Summary {
     pub out_of_distribution: usize,
     /// Number of cuts whose skill was forced.
     pub forced: usize,
+    /// Number of cuts slowed down to stay within the arm's limits.
+    pub slowed: usize,
     /// Cuts of the drawing that could not be adapted (see the diagnostics).
     pub not_adapted: Vec<usize>,
 }
@@ -229,6 +234,7 @@ pub fn explain(
         total_cutting_time: facts.iter().map(|c| c.cutting_time).sum(),
         out_of_distribution: facts.iter().filter(|c| c.out_of_distribution).count(),
         forced: facts.iter().filter(|c| c.forced).count(),
+        slowed: facts.iter().filter(|c| c.slowed.is_some()).count(),
         not_adapted: (0..drawing.cuts.len())
             .filter(|i| adapted.binary_search(i).is_err())
             .collect(),
@@ -309,6 +315,7 @@ fn cut_facts(
         duration: a.clock.duration(),
         cutting_time: a.clock.cut_end() - a.clock.cut_start(),
         deviation: a.deviation,
+        slowed: a.slowed,
         frame: Frames {
             workpiece: Frame::from_isometry(&workpiece),
             base: Frame::from_isometry(&base),

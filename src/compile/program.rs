@@ -270,6 +270,7 @@ fn cut_meta(a: &AdaptedCut, drawing: &Drawing, model: &SkillModel, start: f64) -
             "plane_offset_m": cut.overrides.plane_offset,
             "tool_tilt_rad": cut.overrides.tool_tilt,
             "duration_s": a.clock.duration(),
+            "slowed": a.slowed,
             "patterns": cut.call_chain.iter().map(|f| f.pattern.clone()).collect::<Vec<_>>(),
         }),
         distribution: Some(distribution(a, cut, &drawing.settings, model, start)),
