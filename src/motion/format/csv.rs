@@ -3,8 +3,8 @@
 //! or the period must travel with the samples. `cut` is empty when a sample has none.
 
 use super::{
-    number, pose_from, push_fixed, push_rows, xyzw, ParseError, Parsed, Program, TrajectoryFormat,
-    DECIMALS_LINEAR, DECIMALS_QUAT,
+    number, pose_from, push_fixed, push_rows, push_sample_numbers, ParseError, Parsed, Program,
+    TrajectoryFormat,
 };
 use crate::motion::{Sample, SegmentKind};
 use std::fmt::Write as _;
@@ -17,15 +17,7 @@ pub const HEADER: &str = "t,x,y,z,qx,qy,qz,qw,kind,cut";
 pub struct Csv;
 
 pub(super) fn row(out: &mut String, s: &Sample) {
-    push_fixed(out, s.t, DECIMALS_LINEAR);
-    for v in s.pose.position.iter() {
-        out.push(',');
-        push_fixed(out, *v, DECIMALS_LINEAR);
-    }
-    for v in xyzw(&s.pose) {
-        out.push(',');
-        push_fixed(out, v, DECIMALS_QUAT);
-    }
+    push_sample_numbers(out, s, ',', push_fixed);
     out.push(',');
     out.push_str(s.kind.name());
     out.push(',');

@@ -7,8 +7,8 @@
 //! See `docs/formats.md`.
 
 use super::{
-    pose_from, push_fixed, push_rows, xyzw, CutMeta, Meta, ParseError, Parsed, Program, ToolInfo,
-    TrajectoryFormat, DECIMALS_LINEAR, DECIMALS_QUAT,
+    pose_from, push_fixed, push_rows, push_sample_numbers, xyzw, CutMeta, Meta, ParseError, Parsed,
+    Program, ToolInfo, TrajectoryFormat, DECIMALS_LINEAR, DECIMALS_QUAT,
 };
 use crate::motion::{Pose, Sample, SegmentKind};
 use serde::{Deserialize, Serialize};
@@ -83,15 +83,7 @@ fn push_number(out: &mut String, x: f64, decimals: u32) {
 /// One sample row, `    [t,x,y,z,qx,qy,qz,qw,"kind",cut],` and a line end.
 fn row(out: &mut String, s: &Sample) {
     out.push_str("    [");
-    push_number(out, s.t, DECIMALS_LINEAR);
-    for v in s.pose.position.iter() {
-        out.push(',');
-        push_number(out, *v, DECIMALS_LINEAR);
-    }
-    for v in xyzw(&s.pose) {
-        out.push(',');
-        push_number(out, v, DECIMALS_QUAT);
-    }
+    push_sample_numbers(out, s, ',', push_number);
     out.push_str(",\"");
     out.push_str(s.kind.name());
     out.push_str("\",");

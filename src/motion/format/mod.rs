@@ -371,6 +371,26 @@ pub fn fixed(x: f64, decimals: u32) -> String {
     s
 }
 
+/// Appends a sample's eight numbers, `t x y z qx qy qz qw`, with `sep` between them, each
+/// written by `number` with [`DECIMALS_LINEAR`] or [`DECIMALS_QUAT`] decimals (the row
+/// writers differ only in the separator and in how they spell a non-finite number).
+pub(super) fn push_sample_numbers(
+    out: &mut String,
+    s: &Sample,
+    sep: char,
+    number: fn(&mut String, f64, u32),
+) {
+    number(out, s.t, DECIMALS_LINEAR);
+    for v in s.pose.position.iter() {
+        out.push(sep);
+        number(out, *v, DECIMALS_LINEAR);
+    }
+    for v in xyzw(&s.pose) {
+        out.push(sep);
+        number(out, v, DECIMALS_QUAT);
+    }
+}
+
 /// The quaternion's components in the order written: x, y, z, w.
 pub fn xyzw(pose: &Pose) -> [f64; 4] {
     let c = pose.orientation.quaternion().coords;
