@@ -20,7 +20,7 @@
 //!    frame as the program header says.
 
 use super::timing::{rate_excess, PhaseClock};
-use crate::drawing::{Cut, Settings};
+use crate::drawing::{Cut, Limits, Settings};
 use crate::geom::sample::{sample, Observations};
 use crate::motion::{CutPath, Pose};
 use crate::promp::condition::Precomputed;
@@ -192,15 +192,21 @@ pub fn adapt_cut(
     }
     // The poses sit at fixed phases; only their times depend on the clock, so the
     // cutting time's floor (see `super::timing`) just re-times them.
-    let mut slowed = None;
-    if cut.overrides.speed.is_none() {
-        if let Some(longer) = floored_cutting_time(cutting, &clock_for, &poses, settings) {
-            slowed = Some(longer / cutting);
-            cutting = longer;
-            clock = clock_for(cutting);
-            for (t, z) in times.iter_mut().zip(path_phases()) {
-                *t = clock.time(z);
-            }
+    let limits = &settings.limits;
+    // A written speed is kept as written.
+    let in_cut = match cut.overrides.speed {
+        None => rate_excess(&times, &poses, limits, (clock.cut_start(), clock.cut_end())),
+        Some(_) => 0.0,
+    };
+    let longer = (in_cut > 1.0)
+        .then(|| stretched_cutting_time(cutting, in_cut, &times, &clock_for, &poses, limits))
+        .flatten();
+    let slowed = longer.map(|l| l / cutting);
+    if let Some(longer) = longer {
+        cutting = longer;
+        clock = clock_for(cutting);
+        for (t, z) in times.iter_mut().zip(path_phases()) {
+            *t = clock.time(z);
         }
     }
     let depth = deepest(&below);
@@ -228,38 +234,31 @@ pub fn adapt_cut(
     })
 }
 
-/// A longer cutting time if the cut's poses, timed with `cutting` by `clock_for`, go
-/// beyond [`super::timing::RATE_MARGIN`] of the arm's limits in the cutting segment:
-/// stretched by the excess (up to three times), and kept only if it lowers the excess
-/// over the whole path (with limits far below what the skill needs, stretching the cut
-/// would only move the peak into the approach or retract). `None` keeps `cutting`.
-fn floored_cutting_time(
+/// A longer cutting time for a cut whose poses, timed with `cutting` by `clock_for`
+/// (pose times `times`), go `in_cut > 1` times beyond [`super::timing::RATE_MARGIN`] of
+/// the limits in the cutting segment: stretched by the excess (up to three times), and
+/// kept only if it lowers the excess over the whole path (with limits far below what the
+/// skill needs, stretching the cut would only move the peak into the approach or
+/// retract). `None` keeps `cutting`.
+fn stretched_cutting_time(
     cutting: f64,
+    in_cut: f64,
+    times: &[f64],
     clock_for: &dyn Fn(f64) -> PhaseClock,
     poses: &[Pose],
-    settings: &Settings,
+    limits: &Limits,
 ) -> Option<f64> {
-    // The excess in the cutting segment and, if asked, over the whole path.
-    let timed = |cutting: f64, whole: bool| {
-        let clock = clock_for(cutting);
-        let times: Vec<f64> = path_phases().map(|z| clock.time(z)).collect();
-        let excess = |window| rate_excess(&times, poses, &settings.limits, window);
-        let in_cut = excess((clock.cut_start(), clock.cut_end()));
-        (in_cut, whole.then(|| excess((0.0, f64::INFINITY))))
-    };
-    let (in_cut, _) = timed(cutting, false);
-    if in_cut <= 1.0 {
-        return None;
-    }
-    let (_, whole) = timed(cutting, true);
-    let mut best = (whole.unwrap_or(f64::INFINITY), None);
+    let whole = |times: &[f64]| rate_excess(times, poses, limits, (0.0, f64::INFINITY));
+    let mut best = (whole(times), None);
     let mut trial = cutting * in_cut * 1.02;
     for _ in 0..3 {
-        let (in_cut, whole) = timed(trial, true);
-        let whole = whole.unwrap_or(f64::INFINITY);
-        if whole < best.0 {
-            best = (whole, Some(trial));
+        let clock = clock_for(trial);
+        let t: Vec<f64> = path_phases().map(|z| clock.time(z)).collect();
+        let w = whole(&t);
+        if w < best.0 {
+            best = (w, Some(trial));
         }
+        let in_cut = rate_excess(&t, poses, limits, (clock.cut_start(), clock.cut_end()));
         if in_cut <= 1.0 {
             break;
         }
