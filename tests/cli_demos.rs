@@ -1,28 +1,25 @@
 //! `carvec demos synth` end to end: it writes the requested layout and rate, and refuses
 //! bad flags with exit code 2 and a message naming the flag.
 
-use std::process::Command;
-
-fn carvec() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_carvec"))
-}
+mod cli_common;
+use cli_common::carvec;
 
 #[test]
 fn writes_the_pose_layout_at_the_requested_rate() {
     let dir = tempfile::tempdir().unwrap();
-    let out = carvec()
-        .args([
-            "demos", "synth", "--seed", "3", "--rate", "10", "--format", "pose", "-o",
-        ])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    let (code, stdout, err) = carvec(&[
+        "demos",
+        "synth",
+        "--seed",
+        "3",
+        "--rate",
+        "10",
+        "--format",
+        "pose",
+        "-o",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
     assert!(stdout.contains("wrote 124 demonstrations"), "{stdout}");
     let csv = std::fs::read_to_string(dir.path().join("arc_cw/arc_cw_035.csv")).unwrap();
     let mut lines = csv.lines();
@@ -55,25 +52,26 @@ fn bad_flags_exit_2_with_a_message() {
         (vec!["--seed", "x"], "--seed"),
         (vec!["--seed", "1", "--format", "xyz"], "--format"),
     ] {
-        let out = carvec()
-            .args(["demos", "synth"])
-            .args(&args)
-            .arg("-o")
-            .arg(dir.path())
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        let err = String::from_utf8_lossy(&out.stderr);
+        let mut all = vec!["demos", "synth"];
+        all.extend(&args);
+        all.extend(["-o", dir.path().to_str().unwrap()]);
+        let (code, _, err) = carvec(&all);
+        assert_eq!(code, 2, "{args:?}");
         assert!(err.contains(needle), "{args:?}: {err}");
     }
     // An output path that is a file cannot become a folder.
     let file = dir.path().join("taken");
     std::fs::write(&file, "x").unwrap();
-    let out = carvec()
-        .args(["demos", "synth", "--seed", "1", "--rate", "5", "-o"])
-        .arg(&file)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write to"));
+    let (code, _, err) = carvec(&[
+        "demos",
+        "synth",
+        "--seed",
+        "1",
+        "--rate",
+        "5",
+        "-o",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot write to"), "{err}");
 }

@@ -5,19 +5,19 @@
 
 use carvec::motion::format::Format;
 use std::path::Path;
-use std::process::Command;
 
-fn carvec() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_carvec"))
+mod cli_common;
+use cli_common::carvec;
+
+/// A path as the `&str` argument the runner takes (temporary paths are UTF-8 here).
+fn arg(p: &Path) -> &str {
+    p.to_str().expect("a UTF-8 path")
 }
 
-fn compile_to(example: &str, out: &Path) -> std::process::Output {
-    carvec()
-        .arg(format!("examples/{example}.carve"))
-        .arg("-o")
-        .arg(out)
-        .output()
-        .unwrap()
+/// Compiles `examples/<example>.carve` to `out`: exit code and stderr.
+fn compile_to(example: &str, out: &Path) -> (i32, String) {
+    let (code, _, err) = carvec(&[&format!("examples/{example}.carve"), "-o", arg(out)]);
+    (code, err)
 }
 
 #[test]
@@ -25,15 +25,10 @@ fn examples_compile_and_read_back_sane() {
     let dir = tempfile::tempdir().unwrap();
     for example in ["rope", "naguri", "naguri_arcs", "flower", "tour"] {
         let out = dir.path().join(format!("{example}.traj"));
-        let run = compile_to(example, &out);
-        assert!(
-            run.status.success(),
-            "{example}: {}",
-            String::from_utf8_lossy(&run.stderr)
-        );
+        let (code, stderr) = compile_to(example, &out);
+        assert_eq!(code, 0, "{example}: {stderr}");
         // The examples are what makers copy: no warnings (every cut reaches the wood,
         // none is unlike the demonstrations).
-        let stderr = String::from_utf8_lossy(&run.stderr);
         assert!(!stderr.contains("Warning"), "{example}: {stderr}");
         let text = std::fs::read_to_string(&out).unwrap();
         let parsed = Format::Traj.dialect().parse(&text).unwrap();
@@ -82,9 +77,8 @@ fn a_failed_compile_writes_nothing_and_keeps_the_old_output() {
         "units mm\ncut line from (0, 0) to (30, 0) with plane_offset=-7.5\n",
     )
     .unwrap();
-    let run = carvec().arg(&bad).arg("-o").arg(&out).output().unwrap();
-    assert_eq!(run.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&run.stderr);
+    let (code, _, stderr) = carvec(&[arg(&bad), "-o", arg(&out)]);
+    assert_eq!(code, 1);
     assert!(
         stderr.contains("E0711") && stderr.contains("deeper than the limit"),
         "{stderr}"
@@ -101,8 +95,8 @@ fn a_failed_compile_writes_nothing_and_keeps_the_old_output() {
 fn two_compiles_are_byte_identical() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a.traj"), dir.path().join("b.traj"));
-    assert!(compile_to("naguri_arcs", &a).status.success());
-    assert!(compile_to("naguri_arcs", &b).status.success());
+    assert_eq!(compile_to("naguri_arcs", &a).0, 0);
+    assert_eq!(compile_to("naguri_arcs", &b).0, 0);
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
 }
 
@@ -115,14 +109,8 @@ fn unknown_skill_is_an_error_listing_the_skills() {
         "units mm\ncut line from (0, 0) to (30, 0) with skill=straight_shrt\n",
     )
     .unwrap();
-    let run = carvec()
-        .arg(&src)
-        .arg("-o")
-        .arg(dir.path().join("s.traj"))
-        .output()
-        .unwrap();
-    assert_eq!(run.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&run.stderr);
+    let (code, _, stderr) = carvec(&[arg(&src), "-o", arg(&dir.path().join("s.traj"))]);
+    assert_eq!(code, 1);
     assert!(stderr.contains("unknown skill `straight_shrt`"), "{stderr}");
     assert!(stderr.contains("did you mean `straight_short`"), "{stderr}");
     assert!(!dir.path().join("s.traj").exists());

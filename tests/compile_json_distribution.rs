@@ -5,7 +5,9 @@
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde_json::Value;
-use std::process::Command;
+
+mod cli_common;
+use cli_common::carvec;
 
 fn floats(v: &Value) -> Vec<f64> {
     v.as_array()
@@ -68,16 +70,8 @@ fn json_distribution_reproduces_the_cutting_samples() {
     let dir = tempfile::tempdir().unwrap();
     // tour.carve has a `tool_tilt`, `plane_offset`s, lines and arcs.
     let out = dir.path().join("tour.json");
-    let run = Command::new(env!("CARGO_BIN_EXE_carvec"))
-        .args(["examples/tour.carve", "-o"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    let (code, _, err) = carvec(&["examples/tour.carve", "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let cuts = doc["cuts"].as_array().unwrap();
     assert!(cuts.len() > 3);

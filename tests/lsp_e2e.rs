@@ -59,6 +59,23 @@ impl Client {
         }
     }
 
+    /// The handshake: `initialize` (request `id`), its result, `initialized`; returns the
+    /// server's capabilities.
+    fn initialize(&mut self, id: i64) -> Value {
+        self.send(json!({"id": id, "method": "initialize", "params": {"capabilities": {}}}));
+        let init = self.expect("initialize result", |v| v["id"] == id);
+        self.send(json!({"method": "initialized", "params": {}}));
+        init["result"]["capabilities"].clone()
+    }
+
+    /// `shutdown` (request `id`), its response, then `exit`; returns the response.
+    fn shut_down(&mut self, id: i64) -> Value {
+        self.send(json!({"id": id, "method": "shutdown"}));
+        let r = self.expect("shutdown result", |v| v["id"] == id);
+        self.send(json!({"method": "exit"}));
+        r
+    }
+
     fn raw(&mut self, bytes: &[u8]) {
         let stdin = self.stdin.as_mut().expect("open");
         stdin
@@ -110,12 +127,9 @@ const FIXED: &str = "units mm\nlet w = 50mm\ncut line from (8mm, 7mm) to (8mm + 
 #[test]
 fn a_session_from_initialize_to_exit() {
     let mut c = Client::start(&["--motion-check", "off"]);
-    c.send(json!({"id": 1, "method": "initialize", "params": {"capabilities": {}}}));
-    let init = c.expect("initialize result", |v| v["id"] == 1);
-    let caps = &init["result"]["capabilities"];
+    let caps = c.initialize(1);
     assert_eq!(caps["textDocumentSync"]["change"], 1, "full sync: {caps}");
     assert_eq!(caps["positionEncoding"], "utf-16");
-    c.send(json!({"method": "initialized", "params": {}}));
 
     // Garbage: a body that is not JSON, a header without a length, an unknown method,
     // a request whose parameters are not an object.
@@ -156,10 +170,8 @@ fn a_session_from_initialize_to_exit() {
     c.send(json!({"method": "workspace/didChangeWatchedFiles", "params": {"changes": []}}));
     assert!(c.diagnostics(URI, 2).is_empty());
 
-    c.send(json!({"id": 3, "method": "shutdown"}));
-    let r = c.expect("shutdown result", |v| v["id"] == 3);
+    let r = c.shut_down(3);
     assert_eq!(r["result"], Value::Null);
-    c.send(json!({"method": "exit"}));
     let deadline = Instant::now() + WAIT;
     let status = loop {
         if let Some(s) = c.child.try_wait().expect("wait") {
@@ -184,9 +196,7 @@ fn motion_check_in_the_background_and_versions_never_go_back() {
     c.send(json!({"id": 1, "method": "textDocument/hover", "params": {}}));
     let e = c.expect("not initialised", |v| v["id"] == 1);
     assert_eq!(e["error"]["code"], -32002);
-    c.send(json!({"id": 2, "method": "initialize", "params": {"capabilities": {}}}));
-    c.expect("initialize result", |v| v["id"] == 2);
-    c.send(json!({"method": "initialized", "params": {}}));
+    c.initialize(2);
     c.send(
         json!({"method": "textDocument/didOpen", "params": {"textDocument": {
         "uri": URI, "languageId": "carve", "version": 1, "text": DEEP}}}),
@@ -227,9 +237,7 @@ fn motion_check_in_the_background_and_versions_never_go_back() {
     }
     assert_eq!(newest, 6);
     assert!(last.is_empty(), "{last:?}");
-    c.send(json!({"id": 3, "method": "shutdown"}));
-    c.expect("shutdown result", |v| v["id"] == 3);
-    c.send(json!({"method": "exit"}));
+    c.shut_down(3);
 }
 
 const FEATURES: &str = "units mm\n/// Two strokes.\npattern pair(length=50mm) {\n  cut line from (8, 7) to (8mm + length, 7)\n  cut line from (8, 20) to (8mm + length, 20)\n}\npair()\n";
@@ -239,9 +247,7 @@ const FEATURES: &str = "units mm\n/// Two strokes.\npattern pair(length=50mm) {\
 #[test]
 fn editor_requests_over_the_wire() {
     let mut c = Client::start(&["--motion-check", "off"]);
-    c.send(json!({"id": 1, "method": "initialize", "params": {"capabilities": {}}}));
-    let init = c.expect("initialize result", |v| v["id"] == 1);
-    let caps = &init["result"]["capabilities"];
+    let caps = c.initialize(1);
     for cap in [
         "hoverProvider",
         "definitionProvider",
@@ -251,7 +257,6 @@ fn editor_requests_over_the_wire() {
     ] {
         assert!(!caps[cap].is_null(), "{cap} advertised: {caps}");
     }
-    c.send(json!({"method": "initialized", "params": {}}));
     c.send(
         json!({"method": "textDocument/didOpen", "params": {"textDocument": {
         "uri": URI, "languageId": "carve", "version": 1, "text": FEATURES}}}),
@@ -289,7 +294,5 @@ fn editor_requests_over_the_wire() {
     let closed = c.expect("hover of a document that is not open", |v| v["id"] == 17);
     assert_eq!(closed["result"], Value::Null);
 
-    c.send(json!({"id": 3, "method": "shutdown"}));
-    c.expect("shutdown result", |v| v["id"] == 3);
-    c.send(json!({"method": "exit"}));
+    c.shut_down(3);
 }
