@@ -1,6 +1,7 @@
 //! Conditioning: the batch and the study's recursive update agree, the exact joint
 //! marginal equals a brute-force dense Gaussian density, the per-step product equals its
-//! definition, and a precomputed gain reused for new observations gives the same answer.
+//! definition, a precomputed gain reused for new observations gives the same answer, and
+//! the observed states it computes for a weight vector are `H w`.
 
 use carvec::promp::condition::observation_matrix;
 use carvec::promp::{
@@ -115,6 +116,19 @@ fn precomputed_gain_is_reused_across_observations() {
     let predicted: Vec<f64> = pre.predicted().iter().copied().collect();
     assert!((pre.posterior_mean(&predicted).unwrap() - &pr.mean).amax() < 1e-15);
     assert!(pre.log_likelihood(&values[1..]).is_err());
+}
+
+#[test]
+fn observed_states_are_the_observation_matrix_times_the_weights() {
+    let (traj, pr, obs, values) = setup(10, 5);
+    let pre = Precomputed::new(&traj, &pr, &obs).unwrap();
+    let w = pre.posterior_mean(&values).unwrap();
+    let dense = observation_matrix(&traj, &obs) * &w;
+    let fast = pre.observed(&w);
+    assert_eq!(fast.len(), dense.len());
+    for (f, d) in fast.iter().zip(dense.iter()) {
+        assert!((f - d).abs() < 1e-15, "{f} vs {d}");
+    }
 }
 
 #[test]

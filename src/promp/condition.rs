@@ -278,8 +278,6 @@ pub struct Precomputed {
     predicted: DVector<f64>,
     /// Per observed DoF `j`: `Phi^T / noise_j` (`L x m`).
     basis_t: Vec<DMatrix<f64>>,
-    /// `Phi^T` at the observation phases (`L x m`).
-    phi_t: DMatrix<f64>,
     /// `1 / noise_j`.
     inv_noise: Vec<f64>,
     /// `E = Lambda^-1 R^T` (`q x q`).
@@ -399,7 +397,6 @@ impl Precomputed {
             l,
             predicted,
             basis_t: obs.noise.iter().map(|v| phi.transpose() / *v).collect(),
-            phi_t: phi.transpose(),
             inv_noise: obs.noise.iter().map(|v| 1.0 / v).collect(),
             e,
             cond,
@@ -501,9 +498,10 @@ impl Precomputed {
         let mut out = vec![0.0; m * k];
         for j in 0..k {
             let wj = w.rows(self.dofs[j] * l, l);
-            let col = self.phi_t.tr_mul(&wj);
+            // `basis_t` is `Phi^T / noise_j`; scale back.
+            let col = self.basis_t[j].tr_mul(&wj);
             for t in 0..m {
-                out[t * k + j] = col[t];
+                out[t * k + j] = col[t] / self.inv_noise[j];
             }
         }
         out
