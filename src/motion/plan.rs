@@ -20,7 +20,7 @@
 //! first orientation.
 
 use super::interp::CutInterp;
-use super::joints::block::{plan_block, raw_pose, BlockFailure, BlockJoints};
+use super::joints::block::{move_time, plan_block, raw_pose, BlockFailure, Planned};
 use super::joints::moves::{JointMove, ToolBounds};
 use super::quintic::{fit, is_still, End, Quintic};
 use super::sample::{sample, Body, Piece, Plan, Track, Turn};
@@ -105,7 +105,7 @@ struct Block<'a> {
     /// Duration of the descent before the cut's path (s).
     descent: f64,
     duration: f64,
-    joints: Result<BlockJoints, BlockFailure>,
+    joints: Result<Planned, BlockFailure>,
 }
 
 /// Builds and plans the block of `cut`, starting `raise.0` and ending `raise.1` above
@@ -115,6 +115,7 @@ fn block<'a>(
     cut: &'a CutPath,
     interp: &CutInterp<'a>,
     raise: (f64, f64),
+    prev: Option<&Q>,
     seeds: &[Q],
 ) -> Block<'a> {
     let floor = config.surface_z + config.safe_z;
@@ -181,7 +182,7 @@ fn block<'a>(
         let p = &pieces[k];
         p.eval_pose((time - p.start).clamp(0.0, p.duration)).0
     };
-    let joints = plan_block(&config.robot, t, &pose, seeds);
+    let joints = plan_block(&config.robot, t, &pose, prev, seeds);
     Block {
         pieces,
         descent,
@@ -225,11 +226,20 @@ fn home(
     };
     let pos = config.home.unwrap_or(above);
     let pose = Pose::new(pos, first_pose.orientation);
-    let q = robot
-        .solutions(&raw_pose(&pose))
-        .into_iter()
-        .next()
-        .ok_or(JointFailure::Home { joint: None })?;
+    let target = raw_pose(&pose);
+    let near = first.joints.as_ref().ok().map(|j| j.joints.start);
+    let mut candidates = robot.solutions_from(&target, near.as_slice());
+    if candidates.is_empty() {
+        candidates = robot.wide_solutions(&target);
+    }
+    // The posture nearest the first block's start, so the first move is short.
+    let q = match near {
+        Some(n) => candidates
+            .into_iter()
+            .min_by(|a, b| move_time(robot, a, &n).total_cmp(&move_time(robot, b, &n))),
+        None => candidates.into_iter().next(),
+    }
+    .ok_or(JointFailure::Home { joint: None })?;
     Ok((q, pose))
 }
 
@@ -246,23 +256,30 @@ pub fn plan_joints<'a>(
     validate_program(cuts, config)?;
     let interps: Vec<CutInterp> = cuts.iter().map(CutInterp::new).collect();
     let mut raise = vec![(0.0, 0.0); cuts.len()];
-    let mut blocks: Vec<Block> = (0..cuts.len())
-        .into_par_iter()
-        .map(|i| block(config, &cuts[i], &interps[i], raise[i], &[]))
-        .collect();
-    // Blocks no fresh posture carries: again, reached from the home posture and from the
-    // posture the block before ends in, in program order.
+    // In program order, each block continued from the posture the one before ends in.
+    let mut blocks: Vec<Block> = Vec::with_capacity(cuts.len());
+    for i in 0..cuts.len() {
+        let from = blocks
+            .last()
+            .and_then(|b: &Block| b.joints.as_ref().ok())
+            .map(|j| j.joints.end);
+        blocks.push(block(
+            config,
+            &cuts[i],
+            &interps[i],
+            raise[i],
+            from.as_ref(),
+            &[],
+        ));
+    }
+    // Blocks no posture carries: again, with the home posture as a further seed.
     if blocks.iter().any(|b| b.joints.is_err()) {
         if let Ok((q_home, _)) = home(config, &blocks[0], &cuts[0].poses[0]) {
             for i in 0..blocks.len() {
                 if blocks[i].joints.is_ok() {
                     continue;
                 }
-                let mut seeds = vec![q_home];
-                if let Some(Ok(prev)) = i.checked_sub(1).map(|j| blocks[j].joints) {
-                    seeds.insert(0, prev.end);
-                }
-                blocks[i] = block(config, &cuts[i], &interps[i], raise[i], &seeds);
+                blocks[i] = block(config, &cuts[i], &interps[i], raise[i], None, &[q_home]);
             }
         }
     }
@@ -282,7 +299,7 @@ pub fn plan_joints<'a>(
     }
     let (q_home, home_pose) =
         home(config, &blocks[0], &cuts[0].poses[0]).map_err(|f| MotionError::Joints(vec![f]))?;
-    let joints = |b: &Block| b.joints.expect("planned");
+    let joints = |b: &Block| b.joints.as_ref().expect("planned").joints;
     let floor = config.surface_z + config.clearance + DIP_ALLOWANCE;
     let bounds = ToolBounds {
         speed: config.travel_speed,
@@ -323,8 +340,11 @@ pub fn plan_joints<'a>(
             .into_par_iter()
             .filter(|&i| redo[i])
             .map(|i| {
-                let seeds = [joints(&blocks[i]).start];
-                (i, block(config, &cuts[i], &interps[i], raise[i], &seeds))
+                let start = joints(&blocks[i]).start;
+                (
+                    i,
+                    block(config, &cuts[i], &interps[i], raise[i], Some(&start), &[]),
+                )
             })
             .collect();
         for (i, b) in again {
@@ -355,7 +375,8 @@ fn assemble<'a>(
     let n = blocks.len();
     let on_grid = |end: f64| (end / period - 1e-9).ceil() * period - end;
     for (i, b) in blocks.into_iter().enumerate() {
-        let bj = b.joints.expect("planned");
+        let planned = b.joints.expect("planned");
+        let bj = planned.joints;
         let (mut mv, _) = JointMove::new(robot, q, bj.start, bounds, 0.0);
         mv.duration += on_grid(t + mv.duration + b.descent).max(0.0);
         let kind = if i == 0 {
@@ -376,7 +397,8 @@ fn assemble<'a>(
         }
         tracks.push(Track {
             first: pieces.len(),
-            start: bj.start,
+            origin: t,
+            planned,
         });
         let next = cuts.get(i + 1).map(|c| c.index);
         for mut p in b.pieces {

@@ -10,7 +10,7 @@
 //! the block boundaries of a streamed compile.
 
 use super::interp::CutInterp;
-use super::joints::block::{raw_pose, Tracker};
+use super::joints::block::{raw_pose, Planned, Tracker};
 use super::joints::moves::{min_jerk, JointMove};
 use super::joints::RobotConfig;
 use super::quintic::Quintic;
@@ -57,13 +57,16 @@ pub(super) struct Piece<'a> {
     pub track: Option<usize>,
 }
 
-/// A tracked block: consecutive pieces whose joints follow their poses from `start`.
-#[derive(Debug, Clone, Copy)]
+/// A tracked block: consecutive pieces whose joints follow their poses from the planned
+/// start posture, guided by the planned coarse path.
+#[derive(Debug, Clone)]
 pub(super) struct Track {
     /// Index of the first piece.
     pub first: usize,
-    /// The posture at the block's start time.
-    pub start: Q,
+    /// Program time of the block's start (s).
+    pub origin: f64,
+    /// The block's plan.
+    pub planned: Planned,
 }
 
 impl Piece<'_> {
@@ -270,14 +273,14 @@ impl Plan<'_> {
     /// `first`), following the block from its start.
     fn follow(&self, tr: usize, first: usize, run: &mut [Sample]) {
         let track = &self.tracks[tr];
-        let mut tracker = Tracker::new(&self.robot, track.start, self.period);
+        let mut tracker = Tracker::guided(&self.robot, &track.planned, self.period);
         let lost = [f64::NAN; crate::robot::arm::MAX_DOF];
         let mut ok = true;
-        let mut step = |target: &Pose| -> Q {
+        let mut step = |s: &Sample| -> Q {
             if !ok {
                 return lost;
             }
-            match tracker.next(&raw_pose(target)) {
+            match tracker.next_at(&raw_pose(&s.pose), s.t - track.origin) {
                 Some(q) => q,
                 None => {
                     ok = false;
@@ -286,10 +289,10 @@ impl Plan<'_> {
             }
         };
         for i in self.first_sample_of(track.first)..first {
-            step(&self.sample_at(i).0.pose);
+            step(&self.sample_at(i).0);
         }
         for s in run.iter_mut() {
-            s.joints = step(&s.pose);
+            s.joints = step(s);
         }
     }
 

@@ -69,6 +69,12 @@ pub trait Arm: Send + Sync {
     fn alternatives(&self, _q: &Q) -> Vec<Q> {
         Vec::new()
     }
+    /// More starting points for a fresh solve, spread over the whole joint space, for the
+    /// poses [`seeds`](Arm::seeds) finds no posture for (a redundant arm's postures far
+    /// from its ready posture). Arms whose seeds are every solution return none.
+    fn wide_seeds(&self, _target: &Raw, _tool: &Raw) -> Vec<Q> {
+        Vec::new()
+    }
     /// The joint vector that puts the tool at `target` and is closest to `near` (a
     /// continuation of a path through `near`), or `None` if there is none within the
     /// position limits. `bias` is the posture the redundant arm's self-motion moves to

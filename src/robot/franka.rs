@@ -53,6 +53,26 @@ const WRIST_ZONE: f64 = 0.7;
 /// Strength of the pushes away from the limits and the wrist singularity (per solve).
 const PUSH: f64 = 0.05;
 
+/// Number of [`Arm::wide_seeds`] the FR3 tries.
+const WIDE_SEEDS: usize = 48;
+/// Iterations of each wide seed's solve.
+const WIDE_ITERS: usize = 80;
+/// How far (rad) the wide seeds turn joint 1 either side of the target's azimuth.
+const WIDE_AZIMUTH: f64 = 1.0;
+/// The first seven primes, one Halton base per joint.
+const HALTON_BASES: [usize; DOF] = [2, 3, 5, 7, 11, 13, 17];
+
+/// The `k`-th element of the van der Corput sequence in base `b`, in [0, 1).
+fn halton(mut k: usize, b: usize) -> f64 {
+    let (mut f, mut r) = (1.0, 0.0);
+    while k > 0 {
+        f /= b as f64;
+        r += f * (k % b) as f64;
+        k /= b;
+    }
+    r
+}
+
 /// The Franka Research 3.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Fr3;
@@ -166,6 +186,30 @@ impl Arm for Fr3 {
         super::ik::seeds(&iso, &tool)
             .iter()
             .filter_map(|s| super::ik::solve_from(&iso, &tool, s, &neutral, &opts))
+            .collect()
+    }
+
+    fn wide_seeds(&self, target: &Raw, tool: &Raw) -> Vec<Q> {
+        // A Halton sequence over the conservative box, with joint 1 turned toward the
+        // target: deterministic, and spread evenly whatever its length.
+        let (iso, tool) = (target.to_iso(), tool.to_iso());
+        let neutral = super::ik::neutral_for(&iso);
+        let opts = super::ik::IkOptions {
+            max_iters: WIDE_ITERS,
+            ..Default::default()
+        };
+        (1..=WIDE_SEEDS)
+            .filter_map(|k| {
+                let mut q = [0.0; MAX_DOF];
+                for i in 0..DOF {
+                    let u = halton(k, HALTON_BASES[i]);
+                    q[i] = fr3::Q_MIN[i] + u * (fr3::Q_MAX[i] - fr3::Q_MIN[i]);
+                }
+                q[0] = (neutral[0] + (q[0] / fr3::Q_MAX[0]) * WIDE_AZIMUTH)
+                    .clamp(fr3::Q_MIN[0], fr3::Q_MAX[0]);
+                super::ik::solve_from(&iso, &tool, &to7(&q), &to7(&q), &opts)
+            })
+            .map(|q| std::array::from_fn(|i| if i < DOF { q[i] } else { 0.0 }))
             .collect()
     }
 

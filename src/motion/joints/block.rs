@@ -1,14 +1,18 @@
 //! Tracked blocks: choosing the posture a block (descent, cut, lift) starts in, and
 //! following its TCP poses with continuation inverse kinematics.
 //!
-//! [`plan_block`] tries the start postures the arm offers for the block's first pose
-//! (for the FR3: the ready posture turned toward the target, with the wrist in each way
-//! its range allows), follows the block from each at [`COARSE_STEP`], and keeps the one
-//! that carries the whole block in one configuration with the largest margin to the
-//! joint limits; a margin of [`GOOD_MARGIN`] ends the search early. [`Tracker`] then
-//! follows the same block at the output period, from that posture, sample by sample; it
-//! is what the sampler runs, so the written joints do not depend on how the program is
-//! split into blocks.
+//! [`plan_block`] first continues the block from the posture the block before ends in;
+//! if that does not carry it with a margin of [`KEEP_MARGIN`] to the joint limits, it
+//! tries the start postures the arm offers for the block's first pose (for the FR3: the
+//! ready posture turned toward the target with the wrist in each way its range allows,
+//! then postures spread over the whole joint space). Each start is followed at
+//! [`COARSE_STEP`] with each way of using the redundant arm's self-motion
+//! ([`SelfMotion`]); of the ones that carry the whole block in one configuration, away
+//! from singularities, the one nearest the arm's previous posture is kept with the
+//! coarse path it takes ([`Planned`]). The sampler then follows the block at the output
+//! period with a [`Tracker`] guided by that coarse path, so that the written joints stay
+//! on the path the plan checked and do not depend on how the program is split into
+//! blocks.
 
 use super::{extrapolate, RobotConfig};
 use crate::motion::Pose;
@@ -18,8 +22,9 @@ use nalgebra::{Matrix6, SymmetricEigen};
 
 /// Time step of the start-posture search along a block (s).
 pub const COARSE_STEP: f64 = 0.04;
-/// A start posture whose block keeps this far (rad) from every limit is taken at once.
-pub const GOOD_MARGIN: f64 = 0.35;
+/// A block continued from the posture the block before ends in is kept if it stays this
+/// far (rad) from every limit.
+pub const KEEP_MARGIN: f64 = 0.1;
 /// Smallest singular value of the Jacobian below which a pose is too close to a
 /// singularity: there the joints must move fast for slow tool motion.
 pub const MIN_SINGULAR_VALUE: f64 = 0.02;
@@ -40,6 +45,34 @@ pub struct BlockJoints {
     pub margin_joint: usize,
     /// Smallest singular value of the Jacobian seen along the block.
     pub min_singular: f64,
+    /// The self-motion the block is followed with.
+    pub mode: SelfMotion,
+}
+
+/// A planned block: its joint plan and the coarse path that carries it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Planned {
+    /// The plan.
+    pub joints: BlockJoints,
+    /// The postures at block times `0, step, 2 step, ...` (the last at the block's end).
+    pub path: Vec<Q>,
+    /// Time between the path's postures (s).
+    pub step: f64,
+}
+
+impl Planned {
+    /// The coarse path at block time `t`, linearly interpolated (clamped to its ends).
+    pub fn at(&self, t: f64) -> Q {
+        let n = self.path.len();
+        if n < 2 || self.step <= 0.0 {
+            return self.path[0];
+        }
+        let x = (t / self.step).clamp(0.0, (n - 1) as f64);
+        let k = (x.floor() as usize).min(n - 2);
+        let f = x - k as f64;
+        let (a, b) = (&self.path[k], &self.path[k + 1]);
+        std::array::from_fn(|i| a[i] + f * (b[i] - a[i]))
+    }
 }
 
 /// Why no start posture carries a block.
@@ -115,39 +148,106 @@ pub fn min_singular_value(robot: &RobotConfig, q: &Q) -> f64 {
 
 /// Rate (1/s) of the tracker's self-motion toward the middle of the joint ranges: the
 /// fraction of the way it moves per second, as far as the null space allows.
-pub const CENTRING_RATE: f64 = 2.0;
+pub const CENTRING_RATE: f64 = 0.5;
+
+/// How a [`Tracker`] uses the redundant arm's self-motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SelfMotion {
+    /// Drawn toward the middle of the joint ranges at [`CENTRING_RATE`].
+    Middle,
+    /// Drawn back toward the block's start posture at [`ANCHOR_RATE`].
+    Anchor,
+    /// None beyond the pushes away from the limits.
+    Free,
+}
+
+impl SelfMotion {
+    /// The modes a block is tried with, in order.
+    pub const ALL: [SelfMotion; 3] = [SelfMotion::Middle, SelfMotion::Anchor, SelfMotion::Free];
+}
+
+/// Rate (1/s) of [`SelfMotion::Anchor`]'s pull back to the start posture.
+pub const ANCHOR_RATE: f64 = 2.0;
 
 /// Follows a block's poses sample by sample from a start posture.
 #[derive(Debug, Clone)]
 pub struct Tracker<'r> {
     robot: &'r RobotConfig,
     gain: f64,
+    mode: SelfMotion,
+    guide: Option<&'r Planned>,
+    anchor: Q,
     prev: Q,
     before: Option<Q>,
 }
 
 impl<'r> Tracker<'r> {
-    /// A tracker at `start` for poses `dt` apart, whose self-motion is drawn toward the
-    /// middle of the joint ranges at [`CENTRING_RATE`].
-    pub fn new(robot: &'r RobotConfig, start: Q, dt: f64) -> Self {
+    /// A tracker at `start` for poses `dt` apart, whose self-motion follows `mode`.
+    pub fn new(robot: &'r RobotConfig, start: Q, dt: f64, mode: SelfMotion) -> Self {
+        let rate = match mode {
+            SelfMotion::Middle => CENTRING_RATE,
+            SelfMotion::Anchor => ANCHOR_RATE,
+            SelfMotion::Free => 0.0,
+        };
         Tracker {
             robot,
-            gain: (CENTRING_RATE * dt).min(0.5),
+            gain: (rate * dt).min(0.5),
+            mode,
+            guide: None,
+            anchor: start,
             prev: start,
             before: None,
+        }
+    }
+
+    /// A tracker that follows a planned block at its own sample times, its self-motion
+    /// drawn to the block's coarse path (so that it keeps to the posture the plan
+    /// checked).
+    pub fn guided(robot: &'r RobotConfig, planned: &'r Planned, dt: f64) -> Self {
+        Tracker {
+            guide: Some(planned),
+            ..Tracker::new(robot, planned.joints.start, dt, planned.joints.mode)
+        }
+    }
+
+    /// The posture for the pose at block time `t` of a [`guided`](Self::guided) tracker
+    /// (the mode's self-motion for an unguided one).
+    pub fn next_at(&mut self, target: &Raw, t: f64) -> Option<Q> {
+        match self.guide {
+            Some(g) => {
+                let bias = g.at(t);
+                self.step(target, bias)
+            }
+            None => self.next(target),
         }
     }
 
     /// The posture for the next pose, or `None` if the arm cannot continue to it (the
     /// tracker then stays where it was).
     pub fn next(&mut self, target: &Raw) -> Option<Q> {
-        let guess = match self.before {
+        let guess = self.guess();
+        let bias = match self.mode {
+            SelfMotion::Anchor => {
+                std::array::from_fn(|i| guess[i] + self.gain * (self.anchor[i] - guess[i]))
+            }
+            _ => self.robot.toward_middle(&guess, self.gain),
+        };
+        self.step(target, bias)
+    }
+
+    /// The posture the path through the last two would reach next.
+    fn guess(&self) -> Q {
+        match self.before {
             Some(b) => extrapolate(&self.prev, &b),
             None => self.prev,
-        };
+        }
+    }
+
+    /// One continuation solve toward `target` with self-motion toward `bias`.
+    fn step(&mut self, target: &Raw, bias: Q) -> Option<Q> {
+        let guess = self.guess();
         let arm = self.robot.arm;
         let tool = &self.robot.tool;
-        let bias = self.robot.toward_middle(&guess, self.gain);
         // Without the self-motion if the step with it does not converge.
         let q = arm
             .solve_near(target, tool, &guess, &bias)
@@ -160,48 +260,110 @@ impl<'r> Tracker<'r> {
 }
 
 /// Plans a block of duration `duration` whose TCP pose at block time `t` is `pose(t)`.
+///
+/// `from` is the posture the arm comes from (the end of the block before). The block's
+/// start reached from it is tried first, with each [`SelfMotion`] in turn, and taken if
+/// it carries the block with a margin of [`KEEP_MARGIN`], so that consecutive blocks
+/// need no joint move between them. Otherwise the arm's fresh solutions for the block's
+/// start (with `extra_seeds`), then its wide seeds, are tried, each with every
+/// self-motion until one carries it: of those that carry the block with that margin,
+/// the one nearest `from` in time (each joint's distance over its velocity limit), or
+/// without `from` the one with the largest margin; failing that, the one with the
+/// largest margin at all.
 pub fn plan_block(
     robot: &RobotConfig,
     duration: f64,
     pose: &dyn Fn(f64) -> Pose,
+    from: Option<&Q>,
     extra_seeds: &[Q],
-) -> Result<BlockJoints, BlockFailure> {
+) -> Result<Planned, BlockFailure> {
     let steps = (duration / COARSE_STEP).ceil().max(1.0) as usize;
     let times: Vec<f64> = (0..=steps)
         .map(|k| (k as f64 * duration / steps as f64).min(duration))
         .collect();
     let targets: Vec<Raw> = times.iter().map(|&t| raw_pose(&pose(t))).collect();
-    let starts = robot.solutions_from(&targets[0], extra_seeds);
-    if starts.is_empty() {
-        return Err(BlockFailure::Unreachable { t: 0.0 });
-    }
     let dt = duration / steps as f64;
-    let mut best: Option<(BlockJoints, Vec<Q>)> = None;
     let mut failure: Option<BlockFailure> = None;
-    for start in starts {
-        let r = follow(robot, &start, &times, &targets, dt);
-        match r {
-            Ok((plan, path)) => {
-                let good = plan.margin >= GOOD_MARGIN;
-                if best.as_ref().is_none_or(|b| plan.margin > b.0.margin) {
-                    best = Some((plan, path));
+    let mut fallback: Option<Planned> = None;
+    // The first self-motion that carries the block from `start` with the margin; any
+    // that carries it with less is kept as the fallback.
+    let carry = |start: &Q,
+                 fallback: &mut Option<Planned>,
+                 failure: &mut Option<BlockFailure>|
+     -> Option<Planned> {
+        for mode in SelfMotion::ALL {
+            let r = follow(robot, start, &times, &targets, dt, mode)
+                .and_then(|planned| singularity_checked(robot, planned, &times));
+            match r {
+                Ok(p) if p.joints.margin >= KEEP_MARGIN => return Some(p),
+                Ok(p) => {
+                    if fallback
+                        .as_ref()
+                        .is_none_or(|b| p.joints.margin > b.joints.margin)
+                    {
+                        *fallback = Some(p);
+                    }
                 }
-                if good {
-                    break;
-                }
-            }
-            Err(f) => {
                 // Keep the failure that got farthest along the block.
-                if failure.is_none_or(|g| f.time() > g.time()) {
-                    failure = Some(f);
+                Err(f) => {
+                    if failure.is_none_or(|g| f.time() > g.time()) {
+                        *failure = Some(f);
+                    }
                 }
             }
         }
-    }
-    let Some((mut plan, path)) = best else {
-        return Err(failure.unwrap_or(BlockFailure::Unreachable { t: 0.0 }));
+        None
     };
-    // Singularity: every few coarse samples of the chosen posture's path.
+    if let Some(q) = from.and_then(|f| robot.reach_from(&targets[0], f)) {
+        if let Some(plan) = carry(&q, &mut fallback, &mut failure) {
+            return Ok(plan);
+        }
+    }
+    let cost = |p: &Planned| match from {
+        Some(f) => move_time(robot, f, &p.joints.start),
+        None => -p.joints.margin,
+    };
+    // The usual seeds first; the wide ones only if none of those carries the block.
+    for wide in [false, true] {
+        let starts = if wide {
+            robot.wide_solutions(&targets[0])
+        } else {
+            robot.solutions_from(&targets[0], extra_seeds)
+        };
+        let mut best: Option<(f64, Planned)> = None;
+        for start in starts {
+            if let Some(plan) = carry(&start, &mut fallback, &mut failure) {
+                let c = cost(&plan);
+                if best.as_ref().is_none_or(|(b, _)| c < *b) {
+                    best = Some((c, plan));
+                }
+            }
+        }
+        if let Some((_, plan)) = best {
+            return Ok(plan);
+        }
+        if fallback.is_some() {
+            break;
+        }
+    }
+    fallback.ok_or(failure.unwrap_or(BlockFailure::Unreachable { t: 0.0 }))
+}
+
+/// The least time (s) a move from `a` to `b` takes at the joints' velocity limits.
+pub fn move_time(robot: &RobotConfig, a: &Q, b: &Q) -> f64 {
+    let l = robot.arm.limits();
+    (0..robot.dof())
+        .map(|i| (b[i] - a[i]).abs() / l.qd_max[i])
+        .fold(0.0, f64::max)
+}
+
+/// The plan with its smallest singular value, checked every few coarse samples of its
+/// path; a failure if it passes too close to a singularity.
+fn singularity_checked(
+    robot: &RobotConfig,
+    (mut plan, path): (BlockJoints, Vec<Q>),
+    times: &[f64],
+) -> Result<Planned, BlockFailure> {
     for (k, q) in path.iter().enumerate() {
         if k % 3 == 0 || k + 1 == path.len() {
             let s = min_singular_value(robot, q);
@@ -214,7 +376,12 @@ pub fn plan_block(
             }
         }
     }
-    Ok(plan)
+    let step = times.get(1).map_or(0.0, |t| t - times[0]);
+    Ok(Planned {
+        joints: plan,
+        path,
+        step,
+    })
 }
 
 /// Follows the coarse targets from `start`.
@@ -224,10 +391,11 @@ fn follow(
     times: &[f64],
     targets: &[Raw],
     dt: f64,
+    mode: SelfMotion,
 ) -> Result<(BlockJoints, Vec<Q>), BlockFailure> {
     let limits = robot.arm.limits();
     let n = robot.dof();
-    let mut tracker = Tracker::new(robot, *start, dt);
+    let mut tracker = Tracker::new(robot, *start, dt, mode);
     let (mut margin, mut margin_joint) = robot.margin_of(start);
     let mut prev = *start;
     let mut path = Vec::with_capacity(targets.len());
@@ -263,6 +431,7 @@ fn follow(
         margin,
         margin_joint,
         min_singular: f64::INFINITY,
+        mode,
     };
     Ok((plan, path))
 }

@@ -4,10 +4,10 @@
 //! The program is made of *tracked blocks* and *joint moves*. A tracked block is a
 //! cut's own path with the Cartesian descent onto it and the lift off it: its joints
 //! follow the TCP poses sample by sample (continuation inverse kinematics, each sample
-//! from the one before, the redundant arm's self-motion drawn toward the block's start
-//! posture and away from the limits), from a start posture chosen among several so
-//! that the whole block is carried in one configuration with the largest margin to the
-//! joint limits ([`block`]). Between two blocks, and from and to the home posture, the
+//! from the one before, the redundant arm's self-motion used to stay away from the
+//! limits), from a start posture chosen so that the whole block is carried in one
+//! configuration: the posture the block before ends in if that carries it with a
+//! margin, otherwise the nearest of the fresh solutions that do ([`block`]). Between two blocks, and from and to the home posture, the
 //! arm moves in joint space: a minimum-jerk move from the posture at the top of one
 //! block's lift to the posture at the top of the next block's descent ([`moves`]). That
 //! is where a wound-up wrist unwinds: each block starts in the posture that suits it,
@@ -98,7 +98,7 @@ impl RobotConfig {
 
     /// The posture that reaches `target` by following the straight tool-space path from
     /// the tool pose at `from` (position interpolated, orientation by SLERP).
-    fn reach_from(&self, target: &Raw, from: &Q) -> Option<Q> {
+    pub fn reach_from(&self, target: &Raw, from: &Q) -> Option<Q> {
         let a = self.tcp_iso(from);
         let b = target.to_iso();
         let mut q = *from;
@@ -129,13 +129,27 @@ impl RobotConfig {
     /// [`solutions`](Self::solutions) with `extra` postures (a neighbouring block's) as
     /// further seeds, continued to the target in short steps.
     pub fn solutions_from(&self, target: &Raw, extra: &[Q]) -> Vec<Q> {
-        let mut out: Vec<(f64, Q)> = Vec::new();
         let mut seeds = self.arm.seeds(target, &self.tool);
         for e in extra {
             if let Some(q) = self.reach_from(target, e) {
                 seeds.push(q);
             }
         }
+        self.relaxed(target, seeds)
+    }
+
+    /// Fresh solutions for `target` from the arm's [`Arm::wide_seeds`], for a pose the
+    /// usual seeds find no carrying posture for; ordered as
+    /// [`solutions`](Self::solutions).
+    pub fn wide_solutions(&self, target: &Raw) -> Vec<Q> {
+        self.relaxed(target, self.arm.wide_seeds(target, &self.tool))
+    }
+
+    /// Each seed solved for `target` (with its alternative configurations), moved in the
+    /// null space toward the middle of the joint ranges, kept if within the margin; the
+    /// solution farthest from the limits first.
+    fn relaxed(&self, target: &Raw, mut seeds: Vec<Q>) -> Vec<Q> {
+        let mut out: Vec<(f64, Q)> = Vec::new();
         let primary = seeds.len();
         let mut k = 0;
         while k < seeds.len() {
@@ -172,10 +186,14 @@ const REACH_STEPS: usize = 40;
 /// Null-space steps toward the middle of the joint ranges for a fresh solution.
 const RELAX_STEPS: usize = 12;
 
-/// Two postures within 1e-6 rad on every joint.
+/// Two postures within [`SAME_POSTURE`] on every joint: seeds that relax to the same
+/// posture are followed once.
 fn same(a: &Q, b: &Q) -> bool {
-    a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-6)
+    a.iter().zip(b).all(|(x, y)| (x - y).abs() < SAME_POSTURE)
 }
+
+/// Joint distance (rad) below which two fresh solutions count as one posture.
+const SAME_POSTURE: f64 = 1e-3;
 
 /// Linear extrapolation `2 a - b` (the next posture of a path through `b` then `a`).
 pub(crate) fn extrapolate(a: &Q, b: &Q) -> Q {

@@ -133,7 +133,7 @@ fn joint_columns_read_back_from_every_format() {
 /// best posture for its first pose; returns the samples it could not follow and the worst
 /// joint speed over the FR3's limit.
 fn follow_program(path: &str, tool: nalgebra::Isometry3<f64>) -> (usize, f64) {
-    use super::block::{raw_pose, Tracker};
+    use super::block::{raw_pose, SelfMotion, Tracker};
     let ev = crate::eval::evaluate_path(std::path::Path::new(path));
     let drawing = ev.drawing.expect("the example evaluates");
     let opts = crate::compile::program::CompileOptions {
@@ -147,7 +147,7 @@ fn follow_program(path: &str, tool: nalgebra::Isometry3<f64>) -> (usize, f64) {
     robot.tool = Raw::from_iso(&tool);
     let samples = &compiled.trajectory.samples;
     let start = robot.solutions(&raw_pose(&samples[0].pose))[0];
-    let mut tracker = Tracker::new(&robot, start, 0.01);
+    let mut tracker = Tracker::new(&robot, start, 0.01, SelfMotion::Middle);
     let (mut prev, mut lost, mut worst) = (start, 0, 0.0f64);
     for s in samples {
         match tracker.next(&raw_pose(&s.pose)) {
@@ -160,7 +160,7 @@ fn follow_program(path: &str, tool: nalgebra::Isometry3<f64>) -> (usize, f64) {
             }
             None => {
                 lost += 1;
-                tracker = Tracker::new(&robot, prev, 0.01);
+                tracker = Tracker::new(&robot, prev, 0.01, SelfMotion::Middle);
             }
         }
     }
@@ -227,4 +227,49 @@ fn the_mount_decides_whether_the_fr3_follows_the_rope() {
         "{:?}",
         issues.first().map(|i| i.message())
     );
+}
+
+/// The wound-up programs of the joint-space issue (`flower` turns the tool's heading
+/// 555°, `tour` 1,165°) planned with the default mount: the planner starts each block in
+/// a posture that carries it, so every written sample has joints that reproduce its pose
+/// and no joint steps between consecutive samples by more than a reconfiguration would
+/// (0.1 rad at 100 Hz). Joint speeds are reported, not yet bounded: near joint 6 = π
+/// the FR3's joints 1 and 3 counter-rotate (see `docs/robots.md`).
+#[test]
+fn wound_up_examples_are_carried_without_reconfiguration() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    for name in ["flower", "tour"] {
+        let path = format!("{root}/examples/{name}.carve");
+        let ev = crate::eval::evaluate_path(std::path::Path::new(&path));
+        let drawing = ev.drawing.expect("evaluates");
+        let choice = crate::compile::program::resolve_library(&drawing)
+            .expect("library")
+            .0;
+        let (cuts, _) = crate::compile::program::adapt_all(&drawing, choice.model());
+        let paths: Vec<CutPath> = cuts.into_iter().map(|c| c.path).collect();
+        let cfg = MotionConfig::from_settings(&drawing.settings, 0.01);
+        let tool = cfg.robot.tool.to_iso();
+        let traj = build_joints(&paths, &cfg).expect("the FR3 carries the program");
+        let mut prev = traj.samples[0].joints;
+        let mut worst = 0.0f64;
+        for s in &traj.samples {
+            let fk = crate::robot::tool_pose(&s.joints, &tool);
+            let dp = (fk.translation.vector - s.pose.position).norm();
+            assert!(dp < 1e-5, "{name}: FK off by {dp} m at {} s", s.t);
+            let dr = fk.rotation.angle_to(&s.pose.orientation);
+            assert!(dr < 0.01f64.to_radians(), "{name}: {dr} rad at {} s", s.t);
+            for i in 0..7 {
+                let step = (s.joints[i] - prev[i]).abs();
+                assert!(
+                    step < 0.1,
+                    "{name}: joint {} steps {step} at {} s",
+                    i + 1,
+                    s.t
+                );
+                worst = worst.max(step / traj.period / FR3_LIMITS.qd_max[i]);
+            }
+            prev = s.joints;
+        }
+        println!("{name}: worst joint speed {worst:.2} x the FR3's limit");
+    }
 }
