@@ -82,6 +82,11 @@ impl JointFailure {
                         "following the cut needs joint {} to jump {step:.2} rad {at}: no single arm configuration carries the whole cut",
                         joint + 1
                     ),
+                    BlockFailure::JointSpeed { joint, speed, .. } => format!(
+                        "joint {} would have to turn at {speed:.2} rad/s {at}, above {:.0}% of its limit",
+                        joint + 1,
+                        super::joints::block::SPEED_FRACTION * 100.0
+                    ),
                     BlockFailure::Singular { sigma, .. } => format!(
                         "the arm passes close to a singularity {at} (smallest singular value {sigma:.3}, limit {:.3})",
                         super::joints::block::MIN_SINGULAR_VALUE

@@ -31,6 +31,9 @@ pub const MIN_SINGULAR_VALUE: f64 = 0.02;
 /// A joint step between two coarse samples larger than this many times what the joint's
 /// velocity limit allows is a change of configuration, not motion.
 const JUMP_FACTOR: f64 = 1.5;
+/// Fraction of a joint's velocity limit a block's coarse path may use: the output
+/// samples between coarse ones follow the same path, a little faster where it bends.
+pub const SPEED_FRACTION: f64 = 0.9;
 
 /// The joint plan of one block.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,6 +106,16 @@ pub enum BlockFailure {
         /// Its angle (rad).
         value: f64,
     },
+    /// Following the block needs `joint` to move at `speed` (rad/s) at block time `t`,
+    /// above [`SPEED_FRACTION`] of its velocity limit.
+    JointSpeed {
+        /// Block time (s).
+        t: f64,
+        /// The joint (0-based).
+        joint: usize,
+        /// The speed (rad/s).
+        speed: f64,
+    },
     /// The best posture passes within `sigma` of a singularity at block time `t`.
     Singular {
         /// Block time (s).
@@ -119,6 +132,7 @@ impl BlockFailure {
             BlockFailure::Unreachable { t }
             | BlockFailure::Reconfiguration { t, .. }
             | BlockFailure::JointLimit { t, .. }
+            | BlockFailure::JointSpeed { t, .. }
             | BlockFailure::Singular { t, .. } => t,
         }
     }
@@ -409,6 +423,13 @@ fn follow(
             let step = (q[i] - prev[i]).abs();
             if step > JUMP_FACTOR * limits.qd_max[i] * dt {
                 return Err(BlockFailure::Reconfiguration { t, joint: i, step });
+            }
+            if step > SPEED_FRACTION * limits.qd_max[i] * dt {
+                return Err(BlockFailure::JointSpeed {
+                    t,
+                    joint: i,
+                    speed: step / dt,
+                });
             }
         }
         let (m, j) = robot.margin_of(&q);

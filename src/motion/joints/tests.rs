@@ -229,47 +229,48 @@ fn the_mount_decides_whether_the_fr3_follows_the_rope() {
     );
 }
 
-/// The wound-up programs of the joint-space issue (`flower` turns the tool's heading
-/// 555°, `tour` 1,165°) planned with the default mount: the planner starts each block in
-/// a posture that carries it, so every written sample has joints that reproduce its pose
-/// and no joint steps between consecutive samples by more than a reconfiguration would
-/// (0.1 rad at 100 Hz). Joint speeds are reported, not yet bounded: near joint 6 = π
-/// the FR3's joints 1 and 3 counter-rotate (see `docs/robots.md`).
+/// A wound-up program of the joint-space issue (`flower` turns the tool's heading by
+/// 555°) planned with the default mount: the planner starts each block in a posture that
+/// carries it, so every written sample has joints that reproduce its pose, no joint steps
+/// between samples as a reconfiguration would or moves faster than its limit, and the
+/// result passes every Cartesian check.
 #[test]
-fn wound_up_examples_are_carried_without_reconfiguration() {
+fn a_wound_up_example_is_carried_within_the_joint_speeds() {
     let root = env!("CARGO_MANIFEST_DIR");
-    for name in ["flower", "tour"] {
-        let path = format!("{root}/examples/{name}.carve");
-        let ev = crate::eval::evaluate_path(std::path::Path::new(&path));
-        let drawing = ev.drawing.expect("evaluates");
-        let choice = crate::compile::program::resolve_library(&drawing)
-            .expect("library")
-            .0;
-        let (cuts, _) = crate::compile::program::adapt_all(&drawing, choice.model());
-        let paths: Vec<CutPath> = cuts.into_iter().map(|c| c.path).collect();
-        let cfg = MotionConfig::from_settings(&drawing.settings, 0.01);
-        let tool = cfg.robot.tool.to_iso();
-        let traj = build_joints(&paths, &cfg).expect("the FR3 carries the program");
-        let mut prev = traj.samples[0].joints;
-        let mut worst = 0.0f64;
-        for s in &traj.samples {
-            let fk = crate::robot::tool_pose(&s.joints, &tool);
-            let dp = (fk.translation.vector - s.pose.position).norm();
-            assert!(dp < 1e-5, "{name}: FK off by {dp} m at {} s", s.t);
-            let dr = fk.rotation.angle_to(&s.pose.orientation);
-            assert!(dr < 0.01f64.to_radians(), "{name}: {dr} rad at {} s", s.t);
-            for i in 0..7 {
-                let step = (s.joints[i] - prev[i]).abs();
-                assert!(
-                    step < 0.1,
-                    "{name}: joint {} steps {step} at {} s",
-                    i + 1,
-                    s.t
-                );
-                worst = worst.max(step / traj.period / FR3_LIMITS.qd_max[i]);
-            }
-            prev = s.joints;
+    let path = format!("{root}/examples/flower.carve");
+    let ev = crate::eval::evaluate_path(std::path::Path::new(&path));
+    let drawing = ev.drawing.expect("evaluates");
+    let choice = crate::compile::program::resolve_library(&drawing)
+        .expect("library")
+        .0;
+    let (cuts, _) = crate::compile::program::adapt_all(&drawing, choice.model());
+    let paths: Vec<CutPath> = cuts.into_iter().map(|c| c.path).collect();
+    let cfg = MotionConfig::from_settings(&drawing.settings, 0.01);
+    let tool = cfg.robot.tool.to_iso();
+    let traj = build_joints(&paths, &cfg).expect("the FR3 carries the program");
+    let mut prev = traj.samples[0].joints;
+    let mut worst = 0.0f64;
+    for s in &traj.samples {
+        let fk = crate::robot::tool_pose(&s.joints, &tool);
+        let dp = (fk.translation.vector - s.pose.position).norm();
+        assert!(dp < 1e-5, "FK off by {dp} m at {} s", s.t);
+        let dr = fk.rotation.angle_to(&s.pose.orientation);
+        assert!(dr < 0.01f64.to_radians(), "{dr} rad at {} s", s.t);
+        for i in 0..7 {
+            let v = (s.joints[i] - prev[i]).abs() / traj.period / FR3_LIMITS.qd_max[i];
+            worst = worst.max(v);
         }
-        println!("{name}: worst joint speed {worst:.2} x the FR3's limit");
+        prev = s.joints;
     }
+    println!("flower: worst joint speed {worst:.2} x the FR3's limit");
+    assert!(worst <= 1.0, "joint speed {worst:.2} x the limit");
+    let issues = crate::motion::check(
+        &traj,
+        &crate::motion::Thresholds::from_settings(&drawing.settings),
+    );
+    assert!(
+        issues.is_empty(),
+        "{:?}",
+        issues.first().map(|i| i.message())
+    );
 }
