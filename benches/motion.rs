@@ -20,6 +20,7 @@ fn motion(c: &mut Criterion) {
     let cuts = motion_common::panel(1000, 200);
     let meta = Meta {
         tool: ToolInfo::from_tool(&settings.tool),
+        setup: None,
         library: "default".into(),
         source: "panel.carve".into(),
     };

@@ -11,7 +11,7 @@ use crate::diag::{codes, did_you_mean, Diagnostic};
 use crate::drawing::{Cut, Drawing, SkillsChoice};
 use crate::library::builtin::{builtin_model, BUILTIN_NAME};
 use crate::library::load_library;
-use crate::motion::format::{CutMeta, Meta, ToolInfo};
+use crate::motion::format::{CutMeta, Meta, Setup, ToolInfo};
 use crate::motion::{self, MotionConfig, Thresholds, Trajectory};
 use crate::skills::SkillModel;
 use crate::span::Span;
@@ -230,6 +230,7 @@ pub fn compile(drawing: &Drawing, opts: &CompileOptions) -> (Option<Compiled>, V
     }
     let meta = Meta {
         tool: ToolInfo::from_tool(&drawing.settings.tool),
+        setup: Some(Setup::from_settings(&drawing.settings)),
         library: library_name,
         source: opts.source.clone(),
     };

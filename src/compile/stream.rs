@@ -17,7 +17,7 @@ use super::program::{adapt_all, resolve_library, CompileOptions};
 use crate::diag::{codes, Diagnostic};
 use crate::drawing::Drawing;
 use crate::motion::check::{Checker, BLOCK};
-use crate::motion::format::{Facts, Format, Meta, RowWriter, ToolInfo};
+use crate::motion::format::{Facts, Format, Meta, RowWriter, Setup, ToolInfo};
 use crate::motion::travel::MAX_STREAMED_SAMPLES;
 use crate::motion::{self, CutPath, Hemisphere, MotionConfig, Thresholds};
 use crate::span::Span;
@@ -108,6 +108,7 @@ pub fn compile_to_writer(
     };
     let meta = Meta {
         tool: ToolInfo::from_tool(&drawing.settings.tool),
+        setup: Some(Setup::from_settings(&drawing.settings)),
         library: library_name,
         source: opts.source.clone(),
     };

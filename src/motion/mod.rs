@@ -19,6 +19,7 @@ pub(crate) mod interp;
 pub mod joints;
 pub mod plan;
 mod quintic;
+pub mod rates;
 mod sample;
 pub mod travel;
 

@@ -2,7 +2,7 @@
 //! `.traj` of a built program, read-back equality, and parser errors with line numbers.
 
 use crate::common::{cut_path, settings};
-use carvec::motion::format::{CutDistribution, CutMeta, Format, Meta, Program, ToolInfo};
+use carvec::motion::format::{CutDistribution, CutMeta, Format, Meta, Program, Setup, ToolInfo};
 use carvec::motion::{build, MotionConfig, Pose, Sample, SegmentKind, Trajectory};
 use carvec::robot::GougeFixture;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -53,6 +53,7 @@ fn small() -> Trajectory {
 fn meta() -> Meta {
     Meta {
         tool: ToolInfo::from_tool(&settings(None).tool),
+        setup: Some(Setup::from_settings(&settings(None))),
         library: "default".into(),
         source: "examples/two cuts.carve".into(),
     }
@@ -264,4 +265,158 @@ fn parser_errors_name_the_line() {
         parse_err(Format::Json, &json.replace("\"retract\"", "\"lift\""))
             .contains("sample 4: unknown segment kind \"lift\"")
     );
+}
+
+/// The small trajectory with the FR3's seven joint columns.
+fn small_with_joints() -> Trajectory {
+    let mut traj = small();
+    traj.arm = Some(carvec::motion::ArmInfo::of(
+        &carvec::robot::franka::FR3,
+        &[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785],
+    ));
+    for (i, s) in traj.samples.iter_mut().enumerate() {
+        s.joints = [0.1 * i as f64, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    }
+    traj
+}
+
+#[test]
+fn the_cell_reads_back_from_traj_and_json() {
+    let mut s = settings(None);
+    s.workpiece.heading = 30f64.to_radians();
+    let setup = Setup::from_settings(&s);
+    let mut with_cell = meta();
+    with_cell.setup = Some(setup);
+    let traj = small_with_joints();
+    for format in [Format::Traj, Format::Json] {
+        let text = format.dialect().write(&Program {
+            trajectory: &traj,
+            meta: &with_cell,
+            cuts: &[],
+        });
+        let back = format.dialect().parse(&text).unwrap().meta.unwrap();
+        let got = back.setup.expect("the cell is in the file");
+        let b = &got.board;
+        assert!(
+            (b.surface_z() - s.workpiece.surface_z).abs() < 1e-9,
+            "{format:?}"
+        );
+        assert!((b.frame.position.x - 0.48).abs() < 1e-9);
+        assert!((b.frame.position.y + 0.09).abs() < 1e-9);
+        let heading = b.frame.orientation.euler_angles().2;
+        assert!((heading - 30f64.to_radians()).abs() < 1e-8, "{heading}");
+        assert_eq!(b.size, Some([0.3, 0.08]));
+        assert_eq!(b.thickness, 0.03);
+        assert_eq!((got.safe_z, got.clearance), (0.012, 0.005));
+        for ((name, a), (_, b)) in got.limits.named().iter().zip(setup.limits.named()) {
+            assert!((a - b).abs() < 1e-6, "{format:?} {name}: {a} vs {b}");
+        }
+        // The joint limits travel with the joint columns: the FR3's published ones.
+        let l = got.joint_limits.expect("joint limits with joint columns");
+        let fr3 = carvec::robot::franka::FR3_LIMITS;
+        assert_eq!((l.q_min, l.q_max), (fr3.q_min, fr3.q_max), "{format:?}");
+        assert_eq!(
+            (l.qd_max, l.qdd_max, l.qddd_max),
+            (fr3.qd_max, fr3.qdd_max, fr3.qddd_max)
+        );
+    }
+    // Without joint columns the joint limits are not written (nothing held the joints).
+    let text = text(Format::Traj, &small());
+    assert!(!text.contains("joint_position_min"));
+    let back = Format::Traj.dialect().parse(&text).unwrap().meta.unwrap();
+    assert!(back.setup.unwrap().joint_limits.is_none());
+    // A file without the cell reads back without it.
+    let mut bare = meta();
+    bare.setup = None;
+    for format in [Format::Traj, Format::Json] {
+        let text = format.dialect().write(&Program {
+            trajectory: &small(),
+            meta: &bare,
+            cuts: &[],
+        });
+        assert!(!text.contains("surface_z"), "{format:?}");
+        assert_eq!(
+            format.dialect().parse(&text).unwrap().meta.unwrap().setup,
+            None
+        );
+    }
+}
+
+#[test]
+fn cell_header_errors_name_the_line() {
+    let good = text(Format::Traj, &small());
+    let line = |key: &str| good.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+    let bad = good.replace("# surface_z: -0.018200 m", "# surface_z: -0.020000 m");
+    assert_eq!(
+        parse_err(Format::Traj, &bad),
+        format!(
+            "line {}: `surface_z` and the height of `workpiece_frame` differ",
+            line("# surface_z")
+        )
+    );
+    let bad = good.replace("max_depth=", "depth=");
+    assert_eq!(
+        parse_err(Format::Traj, &bad),
+        format!("line {}: `limits`: missing `max_depth`", line("# limits"))
+    );
+    let bad = good.replace(
+        "# workpiece_size: 0.300000 0.080000 m",
+        "# workpiece_size: 0.3 m",
+    );
+    assert!(parse_err(Format::Traj, &bad).contains("`workpiece_size` needs 2 numbers"));
+}
+
+#[test]
+fn parsers_read_any_number_of_decimals() {
+    // More decimals than carvec writes at 100 Hz (as a 1 kHz file has), and fewer.
+    let good = text(Format::Traj, &small_with_joints());
+    let longer = good
+        .replace(" 0.410000 ", " 0.410000123456 ")
+        .replace(" -0.785000000", " -0.78500000012");
+    assert_ne!(longer, good);
+    let a = Format::Traj.dialect().parse(&longer).unwrap();
+    assert!((a.samples[1].pose.position.x - 0.410000123456).abs() < 1e-15);
+    assert!((a.samples[0].joints[1] + 0.78500000012).abs() < 1e-15);
+    let shorter = good.replace(" 0.410000 ", " 0.41 ");
+    let b = Format::Traj.dialect().parse(&shorter).unwrap();
+    assert_eq!(b.samples[1].pose.position.x, 0.41);
+    let csv = text(Format::Csv, &small()).replace(",0.410000,", ",0.41000000789,");
+    let c = Format::Csv.dialect().parse(&csv).unwrap();
+    assert_eq!(c.samples[1].pose.position.x, 0.41000000789);
+}
+
+#[test]
+fn a_kilohertz_file_is_written_to_the_nanometre() {
+    let mut traj = small_with_joints();
+    traj.period = 0.001;
+    for (i, s) in traj.samples.iter_mut().enumerate() {
+        s.t = i as f64 * 0.001;
+        s.pose.position.x += 1.234e-9;
+    }
+    for format in Format::EVERY {
+        let out = format.dialect().write(&Program {
+            trajectory: &traj,
+            meta: &meta(),
+            cuts: &[],
+        });
+        let back = format.dialect().parse(&out).unwrap();
+        for (a, b) in back.samples.iter().zip(&traj.samples) {
+            assert!((a.t - b.t).abs() < 1e-12, "{format:?}");
+            for k in 0..7 {
+                assert!((a.joints[k] - b.joints[k]).abs() <= 5e-10, "{format:?}");
+            }
+            if format != Format::JointsCsv {
+                assert!(
+                    (a.pose.position - b.pose.position).norm() <= 1e-9,
+                    "{format:?}"
+                );
+                let (qa, qb) = (a.pose.orientation.coords, b.pose.orientation.coords);
+                assert!((qa - qb).norm() < 1e-9, "{format:?}");
+            }
+        }
+    }
+    // 1 kHz: positions with 9 decimals; 100 Hz keeps 6.
+    let out = text(Format::Traj, &traj);
+    assert!(out.contains("\n0.001000 0.410000001 "), "{out}");
+    assert!(text(Format::Traj, &small()).contains("\n0.100000 0.410000 "));
 }

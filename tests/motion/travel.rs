@@ -24,6 +24,7 @@ fn three_cuts() -> Vec<carvec::motion::CutPath> {
 fn meta() -> Meta {
     Meta {
         tool: ToolInfo::from_tool(&settings(None).tool),
+        setup: None,
         library: "default".into(),
         source: "test.carve".into(),
     }

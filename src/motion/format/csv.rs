@@ -5,7 +5,7 @@
 
 use super::{
     joints_from, number, pose_from, push_fixed, push_joints, push_rows, push_sample_numbers, Facts,
-    ParseError, Parsed, Program, TrajectoryFormat,
+    Layout, ParseError, Parsed, Program, TrajectoryFormat,
 };
 use crate::motion::{Sample, SegmentKind};
 use std::fmt::Write as _;
@@ -26,15 +26,15 @@ pub fn header(dof: usize) -> String {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Csv;
 
-pub(super) fn row(out: &mut String, s: &Sample, dof: usize) {
-    push_sample_numbers(out, s, ',', push_fixed);
+pub(super) fn row(out: &mut String, s: &Sample, layout: &Layout) {
+    push_sample_numbers(out, s, &layout.decimals, ',', push_fixed);
     out.push(',');
     out.push_str(s.kind.name());
     out.push(',');
     if let Some(c) = s.cut {
         let _ = write!(out, "{c}");
     }
-    push_joints(out, s, dof, ',', push_fixed);
+    push_joints(out, s, layout, ',', push_fixed);
     out.push('\n');
 }
 
@@ -49,11 +49,11 @@ impl TrajectoryFormat for Csv {
 
     fn write(&self, program: &Program) -> String {
         let samples = &program.trajectory.samples;
-        let dof = Facts::of(program.trajectory).dof();
+        let layout = Facts::of(program.trajectory).layout();
         let mut out = String::with_capacity(200 * samples.len() + 64);
-        out.push_str(&header(dof));
+        out.push_str(&header(layout.dof));
         out.push('\n');
-        push_rows(&mut out, samples, row, dof);
+        push_rows(&mut out, samples, row, &layout);
         out
     }
 

@@ -4,8 +4,8 @@
 //! the joints (rad). The poses are not in the file; `.traj` has both.
 
 use super::{
-    joints_from, number, push_fixed, push_joints, push_rows, Facts, ParseError, Parsed, Program,
-    TrajectoryFormat, DECIMALS_LINEAR,
+    joints_from, number, push_fixed, push_joints, push_rows, Facts, Layout, ParseError, Parsed,
+    Program, TrajectoryFormat,
 };
 use crate::motion::{ArmInfo, Pose, Sample, SegmentKind};
 
@@ -25,9 +25,9 @@ pub fn header(facts: &Facts) -> String {
     h
 }
 
-pub(super) fn row(out: &mut String, s: &Sample, dof: usize) {
-    push_fixed(out, s.t, DECIMALS_LINEAR);
-    push_joints(out, s, dof, ',', push_fixed);
+pub(super) fn row(out: &mut String, s: &Sample, layout: &Layout) {
+    push_fixed(out, s.t, layout.decimals.time);
+    push_joints(out, s, layout, ',', push_fixed);
     out.push('\n');
 }
 
@@ -46,7 +46,7 @@ impl TrajectoryFormat for JointsCsv {
         let mut out = String::with_capacity(100 * samples.len() + 64);
         out.push_str(&header(&facts));
         out.push('\n');
-        push_rows(&mut out, samples, row, facts.dof());
+        push_rows(&mut out, samples, row, &facts.layout());
         out
     }
 

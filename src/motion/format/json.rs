@@ -7,13 +7,14 @@
 //! of the other formats, header numbers rounded to them.
 //! See `docs/formats.md`.
 
-use super::meta::Load;
+use super::meta::{Board, CheckedLimits, Load, Setup};
 use super::{
-    pose_from, push_fixed, push_joints, push_rows, push_sample_numbers, xyzw, CutMeta, Facts, Meta,
-    ParseError, Parsed, Program, ToolInfo, TrajectoryFormat, DECIMALS_JOINT, DECIMALS_LINEAR,
-    DECIMALS_POSITION, DECIMALS_QUAT,
+    pose_from, push_fixed, push_joints, push_rows, push_sample_numbers, xyzw, CutMeta, Facts,
+    Layout, Meta, ParseError, Parsed, Program, ToolInfo, TrajectoryFormat, DECIMALS_JOINT,
+    DECIMALS_LINEAR, DECIMALS_POSITION, DECIMALS_QUAT,
 };
 use crate::motion::{ArmInfo, Pose, Sample, SegmentKind};
+use crate::robot::arm::{JointLimits, MAX_DOF};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -59,13 +60,81 @@ impl PoseDto {
     }
 }
 
-/// The arm as written: names, joint names and the home posture.
+/// The arm as written: names, joint names, the home posture and the joint limits.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct RobotDto {
     name: String,
     title: String,
     joint_names: Vec<String>,
     home_joints: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    limits: Option<JointLimitsDto>,
+}
+
+/// The arm's joint limits, one value per joint.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct JointLimitsDto {
+    position_min: Vec<f64>,
+    position_max: Vec<f64>,
+    velocity_max: Vec<f64>,
+    acceleration_max: Vec<f64>,
+    jerk_max: Vec<f64>,
+}
+
+impl JointLimitsDto {
+    fn from(l: &JointLimits, dof: usize) -> Self {
+        let v = |q: &[f64; MAX_DOF]| {
+            q[..dof]
+                .iter()
+                .map(|x| round(*x, DECIMALS_LINEAR))
+                .collect()
+        };
+        JointLimitsDto {
+            position_min: v(&l.q_min),
+            position_max: v(&l.q_max),
+            velocity_max: v(&l.qd_max),
+            acceleration_max: v(&l.qdd_max),
+            jerk_max: v(&l.qddd_max),
+        }
+    }
+
+    fn limits(&self, dof: usize) -> Result<JointLimits, ParseError> {
+        let q = |v: &[f64]| -> Result<[f64; MAX_DOF], ParseError> {
+            if v.len() != dof || dof > MAX_DOF {
+                return Err(ParseError::new(
+                    0,
+                    "`robot.limits` and `robot.joint_names` differ in length",
+                ));
+            }
+            let mut out = [0.0; MAX_DOF];
+            out[..dof].copy_from_slice(v);
+            Ok(out)
+        };
+        Ok(JointLimits {
+            q_min: q(&self.position_min)?,
+            q_max: q(&self.position_max)?,
+            qd_max: q(&self.velocity_max)?,
+            qdd_max: q(&self.acceleration_max)?,
+            qddd_max: q(&self.jerk_max)?,
+        })
+    }
+}
+
+/// The board as written: the workpiece frame, size and thickness.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct WorkpieceDto {
+    surface_z: f64,
+    frame: PoseDto,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    size: Option<[f64; 2]>,
+    thickness: f64,
+}
+
+/// Travel heights above the surface.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct TravelDto {
+    safe_z: f64,
+    clearance: f64,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -102,9 +171,9 @@ fn push_number(out: &mut String, x: f64, decimals: u32) {
 }
 
 /// One sample row, `    [t,x,y,z,qx,qy,qz,qw,"kind",cut,q1,…],` and a line end.
-fn row(out: &mut String, s: &Sample, dof: usize) {
+fn row(out: &mut String, s: &Sample, layout: &Layout) {
     out.push_str("    [");
-    push_sample_numbers(out, s, ',', push_number);
+    push_sample_numbers(out, s, &layout.decimals, ',', push_number);
     out.push_str(",\"");
     out.push_str(s.kind.name());
     out.push_str("\",");
@@ -114,7 +183,7 @@ fn row(out: &mut String, s: &Sample, dof: usize) {
         }
         None => out.push_str("null"),
     }
-    push_joints(out, s, dof, ',', push_number);
+    push_joints(out, s, layout, ',', push_number);
     out.push_str("],\n");
 }
 
@@ -161,6 +230,36 @@ impl TrajectoryFormat for Json {
             }),
         };
         field(&mut out, "tool", &tool);
+        if let Some(setup) = &meta.setup {
+            let b = &setup.board;
+            let pos = |x: f64| round(x, DECIMALS_POSITION);
+            field(
+                &mut out,
+                "workpiece",
+                &WorkpieceDto {
+                    surface_z: pos(b.surface_z()),
+                    frame: PoseDto::from(&b.frame),
+                    size: b.size.map(|s| s.map(pos)),
+                    thickness: pos(b.thickness),
+                },
+            );
+            field(
+                &mut out,
+                "travel",
+                &TravelDto {
+                    safe_z: pos(setup.safe_z),
+                    clearance: pos(setup.clearance),
+                },
+            );
+            let rounded: Vec<(String, f64)> = setup
+                .limits
+                .named()
+                .iter()
+                .map(|(n, v)| (n.to_string(), round(*v, DECIMALS_LINEAR)))
+                .collect();
+            let limits = CheckedLimits::from_named(&rounded).expect("every name");
+            field(&mut out, "limits", &limits);
+        }
         field(&mut out, "library", &meta.library);
         field(&mut out, "source", &meta.source);
         field(
@@ -169,13 +268,19 @@ impl TrajectoryFormat for Json {
             &format!("carvec {}", env!("CARGO_PKG_VERSION")),
         );
         field(&mut out, "home", &PoseDto::from(&traj.home));
-        let dof = Facts::of(traj).dof();
+        let layout = Facts::of(traj).layout();
+        let dof = layout.dof;
         if let Some(arm) = &traj.arm {
             let robot = RobotDto {
                 name: arm.name.clone(),
                 title: arm.title.clone(),
                 joint_names: arm.joint_names.clone(),
                 home_joints: arm.home.iter().map(|q| round(*q, DECIMALS_JOINT)).collect(),
+                limits: meta
+                    .setup
+                    .as_ref()
+                    .and_then(|s| s.joint_limits.as_ref())
+                    .map(|l| JointLimitsDto::from(l, arm.dof())),
             };
             field(&mut out, "robot", &robot);
         }
@@ -198,7 +303,7 @@ impl TrajectoryFormat for Json {
             out.push_str("  \"samples\": []\n");
         } else {
             out.push_str("  \"samples\": [\n");
-            push_rows(&mut out, &traj.samples, row, dof);
+            push_rows(&mut out, &traj.samples, row, &layout);
             out.truncate(out.len() - 2); // the last row's ",\n"
             out.push_str("\n  ]\n");
         }
@@ -213,6 +318,12 @@ impl TrajectoryFormat for Json {
             version: u32,
             period: f64,
             tool: ToolDto,
+            #[serde(default)]
+            workpiece: Option<WorkpieceDto>,
+            #[serde(default)]
+            travel: Option<TravelDto>,
+            #[serde(default)]
+            limits: Option<CheckedLimits>,
             library: String,
             source: String,
             home: PoseDto,
@@ -243,6 +354,30 @@ impl TrajectoryFormat for Json {
                 "`robot.home_joints` and `robot.joint_names` differ in length",
             ));
         }
+        let joint_limits = match doc.robot.as_ref().and_then(|r| r.limits.as_ref()) {
+            Some(l) => Some(l.limits(dof)?),
+            None => None,
+        };
+        let setup = match (doc.workpiece, doc.travel, doc.limits) {
+            (None, None, None) => None,
+            (Some(w), Some(t), Some(l)) => Some(Setup {
+                board: Board {
+                    frame: w.frame.pose(),
+                    size: w.size,
+                    thickness: w.thickness,
+                },
+                safe_z: t.safe_z,
+                clearance: t.clearance,
+                limits: l,
+                joint_limits,
+            }),
+            _ => {
+                return Err(ParseError::new(
+                    0,
+                    "`workpiece`, `travel` and `limits` come together",
+                ))
+            }
+        };
         let samples = doc
             .samples
             .iter()
@@ -262,6 +397,7 @@ impl TrajectoryFormat for Json {
                         com: l.com,
                     }),
                 },
+                setup,
                 library: doc.library,
                 source: doc.source,
             }),

@@ -1,9 +1,11 @@
-//! The facts an output carries besides its samples: tool and mounting, skill library,
-//! source file, and per-cut metadata (with the adapted distribution for controllers that
+//! The facts an output carries besides its samples: tool and mounting, the cell it was
+//! compiled for (board, travel heights, the limits it was checked against), skill
+//! library, source file, and per-cut metadata (with the adapted distribution for controllers that
 //! evaluate the ProMP online, the study's alternative to streaming poses).
 
-use crate::drawing::Tool;
+use crate::drawing::{Settings, Tool};
 use crate::motion::Pose;
+use crate::robot::arm::JointLimits;
 use serde::{Deserialize, Serialize};
 
 /// The load the tool puts on the flange, for the controller's load setting (libfranka's
@@ -58,11 +60,131 @@ impl ToolInfo {
     }
 }
 
+/// The board as the program places it (the `workpiece` header).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Board {
+    /// The workpiece frame in the robot base frame: origin the drawing's origin on the
+    /// board surface (so its z is the surface height), x the drawing's x axis, z up.
+    pub frame: Pose,
+    /// Width along the frame's x and height along its y (m), when the program gives them.
+    pub size: Option<[f64; 2]>,
+    /// Thickness (m): the table top is `thickness` below the surface.
+    pub thickness: f64,
+}
+
+impl Board {
+    /// Height of the board surface in the robot base frame (m).
+    pub fn surface_z(&self) -> f64 {
+        self.frame.position.z
+    }
+}
+
+/// The Cartesian limits a program was checked against (the `limits` header), SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CheckedLimits {
+    /// Largest TCP speed (m/s).
+    pub max_speed: f64,
+    /// Largest TCP acceleration (m/s²).
+    pub max_accel: f64,
+    /// Largest TCP angular speed (rad/s).
+    pub max_angular_speed: f64,
+    /// Largest TCP angular acceleration (rad/s²).
+    pub max_angular_accel: f64,
+    /// Deepest TCP position below the surface on a cut (m).
+    pub max_depth: f64,
+    /// Largest sideways lean of the blade on a cut (rad).
+    pub max_side_tilt: f64,
+}
+
+impl CheckedLimits {
+    /// The names and values in the order the header writes them.
+    pub fn named(&self) -> [(&'static str, f64); 6] {
+        [
+            ("max_speed", self.max_speed),
+            ("max_accel", self.max_accel),
+            ("max_angular_speed", self.max_angular_speed),
+            ("max_angular_accel", self.max_angular_accel),
+            ("max_depth", self.max_depth),
+            ("max_side_tilt", self.max_side_tilt),
+        ]
+    }
+
+    /// The limits from [`Self::named`] pairs (every name once, in any order).
+    pub fn from_named(values: &[(String, f64)]) -> Result<CheckedLimits, String> {
+        let get = |name: &str| {
+            values
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, v)| *v)
+                .ok_or_else(|| format!("missing `{name}`"))
+        };
+        Ok(CheckedLimits {
+            max_speed: get("max_speed")?,
+            max_accel: get("max_accel")?,
+            max_angular_speed: get("max_angular_speed")?,
+            max_angular_accel: get("max_angular_accel")?,
+            max_depth: get("max_depth")?,
+            max_side_tilt: get("max_side_tilt")?,
+        })
+    }
+}
+
+/// The cell a program was compiled for, so a cell engineer can set it up from the file
+/// alone: the board, the travel heights, and the limits the compile checked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setup {
+    /// The board.
+    pub board: Board,
+    /// Travel height above the board surface (m).
+    pub safe_z: f64,
+    /// Least height above the surface outside cuts (m).
+    pub clearance: f64,
+    /// The Cartesian limits checked.
+    pub limits: CheckedLimits,
+    /// The arm's joint limits (its published ones, [`crate::robot::arm::Arm::limits`]);
+    /// outputs write them only with joint columns, whose joints the planner held within
+    /// them.
+    pub joint_limits: Option<JointLimits>,
+}
+
+impl Setup {
+    /// The setup of a program's settings.
+    pub fn from_settings(settings: &Settings) -> Setup {
+        let w = &settings.workpiece;
+        let frame = Pose::new(
+            nalgebra::Vector3::new(w.origin[0], w.origin[1], w.surface_z),
+            nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), w.heading),
+        );
+        let l = &settings.limits;
+        Setup {
+            board: Board {
+                frame,
+                size: w.size,
+                thickness: w.thickness,
+            },
+            safe_z: settings.travel.safe_z,
+            clearance: settings.travel.clearance,
+            limits: CheckedLimits {
+                max_speed: l.max_speed,
+                max_accel: l.max_accel,
+                max_angular_speed: l.max_angular_speed,
+                max_angular_accel: l.max_angular_accel,
+                max_depth: l.max_depth,
+                max_side_tilt: l.max_side_tilt,
+            },
+            joint_limits: crate::robot::arm_by_name(&settings.robot.model).map(|a| *a.limits()),
+        }
+    }
+}
+
 /// Header facts of an output.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Meta {
     /// The tool and its mounting.
     pub tool: ToolInfo,
+    /// The cell: board, travel heights, limits; `None` when not known (a file that does
+    /// not say, a trajectory built without a program).
+    pub setup: Option<Setup>,
     /// The skill library used (`default` or its path).
     pub library: String,
     /// The source file compiled.

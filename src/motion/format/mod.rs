@@ -2,32 +2,36 @@
 //!
 //! Every format writes the same samples (time, TCP position, quaternion, segment kind, cut
 //! index, the arm's joints) with fixed decimals, so the same trajectory always gives the
-//! same bytes: times and positions to 6 decimals (µs, µm), quaternion components and
-//! joints to 9. Joint columns appear only in trajectories planned in joint space; the
+//! same bytes: at 100 Hz times and positions to 6 decimals (µs, µm), quaternion components
+//! and joints to 9; at shorter periods as many more as keep the rounding noise of the
+//! finite-difference rates under 1% of the limits ([`Decimals`]: 9 for positions at
+//! 1 kHz). Parsers read any number of decimals. Joint columns appear only in trajectories planned in joint space; the
 //! `columns` header line (`.traj`), the header row (`.csv`) or the `robot` field
 //! (`.json`) says whether a file has them. Each format
 //! also reads its own output back ([`TrajectoryFormat::parse`]), which is how the tests
 //! check what was written. See `docs/formats.md` for every column and header field.
 
 pub mod csv;
+mod decimals;
 pub mod joints_csv;
 pub mod json;
 mod meta;
 pub mod traj;
 
-pub use meta::{CutDistribution, CutMeta, Load, Meta, ToolInfo};
+pub use decimals::{Decimals, MAX_DECIMALS, NOISE_SHARE};
+pub use meta::{Board, CheckedLimits, CutDistribution, CutMeta, Load, Meta, Setup, ToolInfo};
 
 use super::{Pose, Sample, Trajectory};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Decimals of times.
+/// Decimals of times and of the header's lengths and masses (the fewest a sample time has).
 pub const DECIMALS_LINEAR: u32 = 6;
-/// Decimals of positions (m).
+/// Decimals of the header's positions (m), and the fewest a sample position has.
 pub const DECIMALS_POSITION: u32 = 6;
-/// Decimals of joint angles (rad).
+/// Decimals of the header's joint angles (rad), and the fewest a sample joint has.
 pub const DECIMALS_JOINT: u32 = 9;
-/// Decimals of quaternion components.
+/// Decimals of the header's quaternion components, and the fewest a sample's have.
 pub const DECIMALS_QUAT: u32 = 9;
 
 /// What a format writes: the trajectory, the header facts and the per-cut metadata.
@@ -209,6 +213,34 @@ impl Facts {
     pub fn dof(&self) -> usize {
         self.arm.as_ref().map_or(0, |a| a.dof())
     }
+
+    /// The decimals of the samples ([`Decimals::for_period`]), joints by the limits of the
+    /// arm named (the FR3's for an arm carvec does not know).
+    pub fn decimals(&self) -> Decimals {
+        let limits = self
+            .arm
+            .as_ref()
+            .and_then(|a| crate::robot::arm_by_name(&a.name))
+            .map_or(&crate::robot::franka::FR3_LIMITS, |a| a.limits());
+        Decimals::for_period(self.period, limits, self.dof())
+    }
+
+    /// How the sample lines are laid out.
+    pub fn layout(&self) -> Layout {
+        Layout {
+            dof: self.dof(),
+            decimals: self.decimals(),
+        }
+    }
+}
+
+/// What a row writer needs besides the sample: the joint columns and the decimals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    /// Number of joint columns.
+    pub dof: usize,
+    /// Decimals of the numbers.
+    pub decimals: Decimals,
 }
 
 impl Facts {
@@ -234,12 +266,12 @@ impl Facts {
 pub struct RowWriter<W: std::io::Write> {
     out: W,
     row: Row,
-    dof: usize,
+    layout: Layout,
     parts: Vec<String>,
 }
 
-/// Writes one sample's line (with its end) with `dof` joint columns.
-pub(crate) type Row = fn(&mut String, &Sample, usize);
+/// Writes one sample's line (with its end) in a layout.
+pub(crate) type Row = fn(&mut String, &Sample, &Layout);
 
 /// Samples per formatting chunk of [`RowWriter`] (one rayon task each).
 const ROW_CHUNK: usize = 8192;
@@ -250,14 +282,14 @@ impl<W: std::io::Write> RowWriter<W> {
     /// # Panics
     /// For [`Format::Json`], which is not a line format.
     pub fn new(format: Format, mut out: W, facts: &Facts, meta: &Meta) -> std::io::Result<Self> {
-        let dof = facts.dof();
+        let layout = facts.layout();
         let row: Row = match format {
             Format::Traj => {
                 out.write_all(traj::header(facts, meta).as_bytes())?;
                 traj::row
             }
             Format::Csv => {
-                out.write_all(csv::header(dof).as_bytes())?;
+                out.write_all(csv::header(layout.dof).as_bytes())?;
                 out.write_all(b"\n")?;
                 csv::row
             }
@@ -271,7 +303,7 @@ impl<W: std::io::Write> RowWriter<W> {
         Ok(RowWriter {
             out,
             row,
-            dof,
+            layout,
             parts: Vec::new(),
         })
     }
@@ -283,14 +315,14 @@ impl<W: std::io::Write> RowWriter<W> {
         if self.parts.len() < chunks {
             self.parts.resize_with(chunks, String::new);
         }
-        let (row, dof) = (self.row, self.dof);
+        let (row, layout) = (self.row, &self.layout);
         self.parts[..chunks]
             .par_iter_mut()
             .zip(samples.par_chunks(ROW_CHUNK))
             .for_each(|(part, chunk)| {
                 part.clear();
                 for s in chunk {
-                    row(part, s, dof);
+                    row(part, s, layout);
                 }
             });
         for p in &self.parts[..chunks] {
@@ -378,12 +410,12 @@ const POW10: [u64; 16] = [
 /// Appends one line per sample, `row` writing each (with its line end); chunks of samples
 /// are formatted in parallel and joined in order, so the text is the same as a sequential
 /// write.
-pub(crate) fn push_rows(out: &mut String, samples: &[Sample], row: Row, dof: usize) {
+pub(crate) fn push_rows(out: &mut String, samples: &[Sample], row: Row, layout: &Layout) {
     use rayon::prelude::*;
     const CHUNK: usize = 16_384;
     if samples.len() <= CHUNK {
         for s in samples {
-            row(out, s, dof);
+            row(out, s, layout);
         }
         return;
     }
@@ -392,7 +424,7 @@ pub(crate) fn push_rows(out: &mut String, samples: &[Sample], row: Row, dof: usi
         .map(|chunk| {
             let mut part = String::with_capacity(128 * chunk.len());
             for s in chunk {
-                row(&mut part, s, dof);
+                row(&mut part, s, layout);
             }
             part
         })
@@ -411,37 +443,37 @@ pub fn fixed(x: f64, decimals: u32) -> String {
 }
 
 /// Appends a sample's eight numbers, `t x y z qx qy qz qw`, with `sep` between them, each
-/// written by `number` with [`DECIMALS_LINEAR`], [`DECIMALS_POSITION`] or
-/// [`DECIMALS_QUAT`] decimals (the row writers differ only in the separator and in how
-/// they spell a non-finite number).
+/// written by `number` with the decimals of `d` (the row writers differ only in the
+/// separator and in how they spell a non-finite number).
 pub(super) fn push_sample_numbers(
     out: &mut String,
     s: &Sample,
+    d: &Decimals,
     sep: char,
     number: fn(&mut String, f64, u32),
 ) {
-    number(out, s.t, DECIMALS_LINEAR);
+    number(out, s.t, d.time);
     for v in s.pose.position.iter() {
         out.push(sep);
-        number(out, *v, DECIMALS_POSITION);
+        number(out, *v, d.position);
     }
     for v in xyzw(&s.pose) {
         out.push(sep);
-        number(out, v, DECIMALS_QUAT);
+        number(out, v, d.quaternion);
     }
 }
 
-/// Appends the first `dof` joints of a sample, each after `sep`.
+/// Appends the joints of a sample in a layout, each after `sep`.
 pub(super) fn push_joints(
     out: &mut String,
     s: &Sample,
-    dof: usize,
+    layout: &Layout,
     sep: char,
     number: fn(&mut String, f64, u32),
 ) {
-    for q in &s.joints[..dof] {
+    for q in &s.joints[..layout.dof] {
         out.push(sep);
-        number(out, *q, DECIMALS_JOINT);
+        number(out, *q, layout.decimals.joint);
     }
 }
 

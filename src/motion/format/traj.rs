@@ -7,13 +7,14 @@
 //! `joint_names`. TUM readers that take the first eight fields read it as is; strict ones
 //! (evo) read `cut -d' ' -f1-8 file.traj`. See `docs/formats.md`.
 
-use super::meta::Load;
+use super::meta::{Board, CheckedLimits, Load, Setup};
 use super::{
-    fixed, joints_from, number, pose_from, push_fixed, push_joints, push_rows, xyzw, Facts, Meta,
-    ParseError, Parsed, Program, ToolInfo, TrajectoryFormat, DECIMALS_JOINT, DECIMALS_LINEAR,
-    DECIMALS_POSITION, DECIMALS_QUAT,
+    fixed, joints_from, number, pose_from, push_fixed, push_joints, push_rows, push_sample_numbers,
+    xyzw, Facts, Layout, Meta, ParseError, Parsed, Program, ToolInfo, TrajectoryFormat,
+    DECIMALS_JOINT, DECIMALS_LINEAR, DECIMALS_POSITION, DECIMALS_QUAT,
 };
 use crate::motion::{ArmInfo, Pose, Sample, SegmentKind};
+use crate::robot::arm::{JointLimits, MAX_DOF};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
@@ -68,11 +69,9 @@ fn pose_text(p: &Pose) -> String {
     s
 }
 
-/// Appends one sample line (without the newline) with `dof` joint columns.
-pub fn push_sample(out: &mut String, s: &Sample, dof: usize) {
-    push_fixed(out, s.t, DECIMALS_LINEAR);
-    out.push(' ');
-    pose_fields(out, &s.pose);
+/// Appends one sample line (without the newline) in a layout.
+pub fn push_sample(out: &mut String, s: &Sample, layout: &Layout) {
+    push_sample_numbers(out, s, &layout.decimals, ' ', push_fixed);
     out.push(' ');
     out.push_str(s.kind.name());
     out.push(' ');
@@ -82,12 +81,12 @@ pub fn push_sample(out: &mut String, s: &Sample, dof: usize) {
         }
         None => out.push('-'),
     }
-    push_joints(out, s, dof, ' ', push_fixed);
+    push_joints(out, s, layout, ' ', push_fixed);
 }
 
 /// One sample line with its newline.
-pub(super) fn row(out: &mut String, s: &Sample, dof: usize) {
-    push_sample(out, s, dof);
+pub(super) fn row(out: &mut String, s: &Sample, layout: &Layout) {
+    push_sample(out, s, layout);
     out.push('\n');
 }
 
@@ -125,6 +124,9 @@ pub fn header(facts: &Facts, meta: &Meta) -> String {
         ));
         lines.push(format!("# load_com: {}", com.join(" ")));
     }
+    if let Some(setup) = &meta.setup {
+        setup_lines(&mut lines, setup);
+    }
     lines.extend([
         format!("# home: {}", pose_text(&facts.home)),
         format!("# library: {}", escape(&meta.library)),
@@ -141,12 +143,177 @@ pub fn header(facts: &Facts, meta: &Meta) -> String {
         out.push_str(&format!("# robot: {} ({})\n", arm.name, escape(&arm.title)));
         out.push_str(&format!("# joint_names: {}\n", arm.joint_names.join(" ")));
         out.push_str(&format!("# home_joints: {}\n", home.join(" ")));
+        if let Some(l) = meta.setup.as_ref().and_then(|s| s.joint_limits.as_ref()) {
+            for (key, values, unit) in joint_limit_rows(l) {
+                out.push_str(&format!(
+                    "# {key}: {} {unit}\n",
+                    numbers(&values[..arm.dof()], DECIMALS_LINEAR)
+                ));
+            }
+        }
     }
     out.push_str(&format!(
         "# columns: t x y z qx qy qz qw kind cut{}\n",
         joint_columns(facts.dof())
     ));
     out
+}
+
+/// Numbers with `decimals` decimals, space-separated.
+fn numbers(values: &[f64], decimals: u32) -> String {
+    let v: Vec<String> = values.iter().map(|x| fixed(*x, decimals)).collect();
+    v.join(" ")
+}
+
+/// The header lines of the cell: board, travel heights, checked limits.
+fn setup_lines(lines: &mut Vec<String>, setup: &Setup) {
+    let b = &setup.board;
+    lines.push(format!(
+        "# surface_z: {} m",
+        fixed(b.surface_z(), DECIMALS_POSITION)
+    ));
+    lines.push(format!("# workpiece_frame: {}", pose_text(&b.frame)));
+    if let Some(size) = b.size {
+        lines.push(format!(
+            "# workpiece_size: {} m",
+            numbers(&size, DECIMALS_POSITION)
+        ));
+    }
+    lines.push(format!(
+        "# workpiece_thickness: {} m",
+        fixed(b.thickness, DECIMALS_POSITION)
+    ));
+    lines.push(format!(
+        "# safe_z: {} m",
+        fixed(setup.safe_z, DECIMALS_POSITION)
+    ));
+    lines.push(format!(
+        "# clearance: {} m",
+        fixed(setup.clearance, DECIMALS_POSITION)
+    ));
+    let limits: Vec<String> = setup
+        .limits
+        .named()
+        .iter()
+        .map(|(n, v)| format!("{n}={}", fixed(*v, DECIMALS_LINEAR)))
+        .collect();
+    lines.push(format!("# limits: {}", limits.join(" ")));
+}
+
+/// The joint-limit header keys, their values and units.
+fn joint_limit_rows(l: &JointLimits) -> [(&'static str, [f64; MAX_DOF], &'static str); 5] {
+    [
+        ("joint_position_min", l.q_min, "rad"),
+        ("joint_position_max", l.q_max, "rad"),
+        ("joint_velocity_max", l.qd_max, "rad/s"),
+        ("joint_acceleration_max", l.qdd_max, "rad/s^2"),
+        ("joint_jerk_max", l.qddd_max, "rad/s^3"),
+    ]
+}
+
+/// `n` numbers from a header value, its unit (if any) after them.
+fn header_numbers(
+    header: &BTreeMap<String, (usize, String)>,
+    key: &str,
+    n: usize,
+) -> Result<Option<Vec<f64>>, ParseError> {
+    let Some((line, value)) = header.get(key) else {
+        return Ok(None);
+    };
+    let fields: Vec<&str> = value.split_whitespace().collect();
+    let count = fields.iter().filter(|f| f.parse::<f64>().is_ok()).count();
+    if count != n || fields.len() > n + 1 {
+        return Err(ParseError::new(
+            *line,
+            format!("`{key}` needs {n} numbers, found `{value}`"),
+        ));
+    }
+    fields[..n]
+        .iter()
+        .map(|f| number(f, key, *line))
+        .collect::<Result<Vec<f64>, _>>()
+        .map(Some)
+}
+
+/// One number from a header value with a unit after it.
+fn header_number(header: &BTreeMap<String, (usize, String)>, key: &str) -> Result<f64, ParseError> {
+    header_numbers(header, key, 1)?
+        .map(|v| v[0])
+        .ok_or_else(|| ParseError::new(0, format!("missing header field `{key}`")))
+}
+
+/// The cell from the header, if it has `surface_z` (then the other cell fields must be
+/// there too; `workpiece_size` and the joint limits are optional).
+fn parse_setup(
+    header: &BTreeMap<String, (usize, String)>,
+    dof: usize,
+) -> Result<Option<Setup>, ParseError> {
+    let Some((sl, _)) = header.get("surface_z") else {
+        return Ok(None);
+    };
+    let surface_z = header_number(header, "surface_z")?;
+    let (fl, frame) = header
+        .get("workpiece_frame")
+        .ok_or_else(|| ParseError::new(0, "missing header field `workpiece_frame`"))?;
+    let frame = parse_pose(frame, "workpiece_frame", *fl)?;
+    if (frame.position.z - surface_z).abs() > 1e-6 {
+        return Err(ParseError::new(
+            *sl,
+            "`surface_z` and the height of `workpiece_frame` differ",
+        ));
+    }
+    let size = header_numbers(header, "workpiece_size", 2)?.map(|v| [v[0], v[1]]);
+    let (ll, limits) = header
+        .get("limits")
+        .ok_or_else(|| ParseError::new(0, "missing header field `limits`"))?;
+    let named = limits
+        .split_whitespace()
+        .map(|f| {
+            let (n, v) = f.split_once('=').ok_or_else(|| {
+                ParseError::new(
+                    *ll,
+                    format!("`limits` entries are `name=value`, found `{f}`"),
+                )
+            })?;
+            Ok((n.to_string(), number(v, n, *ll)?))
+        })
+        .collect::<Result<Vec<_>, ParseError>>()?;
+    let limits = CheckedLimits::from_named(&named)
+        .map_err(|m| ParseError::new(*ll, format!("`limits`: {m}")))?;
+    let mut joint_limits = None;
+    if header.contains_key("joint_position_min") {
+        let mut l = JointLimits {
+            q_min: [0.0; MAX_DOF],
+            q_max: [0.0; MAX_DOF],
+            qd_max: [0.0; MAX_DOF],
+            qdd_max: [0.0; MAX_DOF],
+            qddd_max: [0.0; MAX_DOF],
+        };
+        for (key, _, _) in joint_limit_rows(&l) {
+            let values = header_numbers(header, key, dof)?
+                .ok_or_else(|| ParseError::new(0, format!("missing header field `{key}`")))?;
+            let slot = match key {
+                "joint_position_min" => &mut l.q_min,
+                "joint_position_max" => &mut l.q_max,
+                "joint_velocity_max" => &mut l.qd_max,
+                "joint_acceleration_max" => &mut l.qdd_max,
+                _ => &mut l.qddd_max,
+            };
+            slot[..dof].copy_from_slice(&values);
+        }
+        joint_limits = Some(l);
+    }
+    Ok(Some(Setup {
+        board: Board {
+            frame,
+            size,
+            thickness: header_number(header, "workpiece_thickness")?,
+        },
+        safe_z: header_number(header, "safe_z")?,
+        clearance: header_number(header, "clearance")?,
+        limits,
+        joint_limits,
+    }))
 }
 
 /// The tool's load from the `load_mass` and `load_com` header fields, if both are given.
@@ -184,7 +351,7 @@ impl TrajectoryFormat for Traj {
         let facts = Facts::of(traj);
         let mut out = header(&facts, program.meta);
         out.reserve(200 * traj.samples.len());
-        push_rows(&mut out, &traj.samples, row, facts.dof());
+        push_rows(&mut out, &traj.samples, row, &facts.layout());
         out
     }
 
@@ -243,6 +410,7 @@ impl TrajectoryFormat for Traj {
                 flange_to_tcp: parse_pose(flange, "flange_to_tcp", *fl)?,
                 load: parse_load(&header)?,
             },
+            setup: parse_setup(&header, header_dof(&header)?)?,
             library: get("library")?.1.clone(),
             source: get("source")?.1.clone(),
         };

@@ -105,6 +105,7 @@ fn joint_columns_read_back_from_every_format() {
             flange_to_tcp: Pose::new(Vector3::zeros(), Default::default()),
             load: None,
         },
+        setup: None,
         library: "default".into(),
         source: "test".into(),
     };
