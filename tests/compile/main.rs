@@ -18,6 +18,7 @@ mod examples_cli;
 mod fixture_reach;
 mod json_distribution;
 mod stream;
+mod streaming;
 mod timing;
 mod tool_transform;
 mod traj_snapshots;
