@@ -130,6 +130,9 @@ mod tests {
                 joint: 9
             }
         );
+        // 250 Hz: 0.1 µm.
+        let d = Decimals::for_period(0.004, &FR3_LIMITS, 7);
+        assert_eq!((d.time, d.position, d.quaternion, d.joint), (6, 7, 9, 9));
         // 2 kHz: one more decimal for positions and quaternions, and finer times.
         let d = Decimals::for_period(0.0005, &FR3_LIMITS, 7);
         assert_eq!((d.time, d.position, d.quaternion, d.joint), (7, 10, 10, 9));
