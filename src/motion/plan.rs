@@ -22,6 +22,7 @@
 use super::interp::CutInterp;
 use super::joints::block::{move_time, plan_block, raw_pose, BlockFailure, Planned};
 use super::joints::moves::{JointMove, ToolBounds};
+use super::joints::RobotConfig;
 use super::quintic::{fit, is_still, End, Quintic};
 use super::sample::{sample, Body, Piece, Plan, Track, Turn};
 use super::travel::{
@@ -84,6 +85,11 @@ impl JointFailure {
                     ),
                     BlockFailure::JointSpeed { joint, speed, .. } => format!(
                         "joint {} would have to turn at {speed:.2} rad/s {at}, above {:.0}% of its limit",
+                        joint + 1,
+                        super::joints::block::SPEED_FRACTION * 100.0
+                    ),
+                    BlockFailure::JointAcceleration { joint, accel, .. } => format!(
+                        "joint {} would have to accelerate at {accel:.1} rad/s² {at}, above {:.0}% of its limit",
                         joint + 1,
                         super::joints::block::SPEED_FRACTION * 100.0
                     ),
@@ -361,6 +367,36 @@ pub fn plan_joints<'a>(
     assemble(config, cuts, blocks, q_home, home_pose, bounds, max_samples)
 }
 
+/// Heights (m) a joint move that would dip is lifted to, tried in turn: its ends are
+/// raised straight up by this much and the move made between the raised postures.
+const VIA_LIFTS: [f64; 4] = [0.05, 0.1, 0.2, 0.3];
+
+/// The joint moves from `qa` to `qb`: the direct move if its tool stays above `floor`;
+/// otherwise up from `qa`, across, and down to `qb`, at the lowest of [`VIA_LIFTS`] at
+/// which no part dips. The direct move if none clears (the checks then report it).
+fn route(robot: &RobotConfig, qa: Q, qb: Q, floor: f64, bounds: ToolBounds) -> Vec<JointMove> {
+    let (direct, sweep) = JointMove::new(robot, qa, qb, bounds, 0.0);
+    if sweep.lowest_tcp >= floor {
+        return vec![direct];
+    }
+    let lifted = |q: &Q, h: f64| -> Option<Q> {
+        let mut tcp = robot.tcp(q);
+        tcp.p[2] += h;
+        robot.reach_from(&tcp, q)
+    };
+    for h in VIA_LIFTS {
+        let (Some(ua), Some(ub)) = (lifted(&qa, h), lifted(&qb, h)) else {
+            continue;
+        };
+        let legs =
+            [(qa, ua), (ua, ub), (ub, qb)].map(|(a, b)| JointMove::new(robot, a, b, bounds, 0.0));
+        if legs.iter().all(|(_, s)| s.lowest_tcp >= floor) {
+            return legs.into_iter().map(|(m, _)| m).collect();
+        }
+    }
+    vec![direct]
+}
+
 /// Places the blocks in time, joined by joint moves on the sample grid.
 fn assemble<'a>(
     config: &MotionConfig,
@@ -373,6 +409,7 @@ fn assemble<'a>(
 ) -> Result<Plan<'a>, MotionError> {
     let period = config.period;
     let robot = &config.robot;
+    let floor = config.surface_z + config.clearance + DIP_ALLOWANCE;
     let mut pieces: Vec<Piece<'a>> = Vec::new();
     let mut tracks = Vec::with_capacity(blocks.len());
     let mut t = 0.0;
@@ -382,14 +419,17 @@ fn assemble<'a>(
     for (i, b) in blocks.into_iter().enumerate() {
         let planned = b.joints.expect("planned");
         let bj = planned.joints;
-        let (mut mv, _) = JointMove::new(robot, q, bj.start, bounds, 0.0);
-        mv.duration += on_grid(t + mv.duration + b.descent).max(0.0);
+        let mut moves = route(robot, q, bj.start, floor, bounds);
+        let total: f64 = moves.iter().map(|m| m.duration).sum();
+        if let Some(last) = moves.last_mut() {
+            last.duration += on_grid(t + total + b.descent).max(0.0);
+        }
         let kind = if i == 0 {
             SegmentKind::Home
         } else {
             SegmentKind::Travel
         };
-        if mv.duration > 0.0 {
+        for mv in moves.into_iter().filter(|m| m.duration > 0.0) {
             pieces.push(Piece {
                 start: t,
                 duration: mv.duration,
@@ -428,9 +468,12 @@ fn assemble<'a>(
         t += b.duration;
         q = bj.end;
     }
-    let (mut mv, _) = JointMove::new(robot, q, q_home, bounds, 0.0);
-    mv.duration += on_grid(t + mv.duration).max(0.0);
-    if mv.duration > 0.0 {
+    let mut moves = route(robot, q, q_home, floor, bounds);
+    let total: f64 = moves.iter().map(|m| m.duration).sum();
+    if let Some(last) = moves.last_mut() {
+        last.duration += on_grid(t + total).max(0.0);
+    }
+    for mv in moves.into_iter().filter(|m| m.duration > 0.0) {
         pieces.push(Piece {
             start: t,
             duration: mv.duration,

@@ -75,6 +75,12 @@ pub trait Arm: Send + Sync {
     fn wide_seeds(&self, _target: &Raw, _tool: &Raw) -> Vec<Q> {
         Vec::new()
     }
+    /// The self-motion (rad/s per joint) a redundant arm's continuation adds to keep
+    /// `q` away from its limits and singular postures; zero for arms without
+    /// redundancy.
+    fn avoidance(&self, _q: &Q) -> Q {
+        [0.0; MAX_DOF]
+    }
     /// The joint vector that puts the tool at `target` and is closest to `near` (a
     /// continuation of a path through `near`), or `None` if there is none within the
     /// position limits. `bias` is the posture the redundant arm's self-motion moves to

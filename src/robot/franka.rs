@@ -50,8 +50,9 @@ const LIMIT_ZONE: f64 = 0.5;
 /// `q6 = π` the axes of joints 5 and 7 line up (the wrist singularity), and small turns
 /// of the tool need fast counter-rotations of joints 5 and 7.
 const WRIST_ZONE: f64 = 0.7;
-/// Strength of the pushes away from the limits and the wrist singularity (per solve).
-const PUSH: f64 = 0.05;
+/// Rate (1/s) of the pushes away from the limits and the wrist singularity: per second,
+/// the fraction of the way into a zone the self-motion pushes back.
+const PUSH_RATE: f64 = 1.25;
 
 /// Number of [`Arm::wide_seeds`] the FR3 tries.
 const WIDE_SEEDS: usize = 48;
@@ -107,27 +108,27 @@ fn jt(j: &Jac, x: &[f64; 6]) -> Q {
     out
 }
 
-/// The null-space preference: to `bias`, and away from any limit closer than
-/// [`LIMIT_ZONE`] (rad per solve).
-fn preference(q: &Q, bias: &Q) -> Q {
+/// The self-motion (rad/s) away from any limit closer than [`LIMIT_ZONE`] and from the
+/// wrist singularity, growing linearly into each zone at [`PUSH_RATE`].
+fn avoidance(q: &Q) -> Q {
     let l = &FR3_LIMITS;
     std::array::from_fn(|i| {
         if i >= DOF {
             return 0.0;
         }
-        let mut b = bias[i] - q[i];
+        let mut b = 0.0;
         let lo = q[i] - l.q_min[i];
         let hi = l.q_max[i] - q[i];
         if lo < LIMIT_ZONE {
-            b += PUSH * (LIMIT_ZONE - lo);
+            b += PUSH_RATE * (LIMIT_ZONE - lo);
         }
         if hi < LIMIT_ZONE {
-            b -= PUSH * (LIMIT_ZONE - hi);
+            b -= PUSH_RATE * (LIMIT_ZONE - hi);
         }
         if i == 5 {
             let off = q[5] - std::f64::consts::PI;
             if off.abs() < WRIST_ZONE {
-                b += PUSH * (WRIST_ZONE - off.abs()) * off.signum();
+                b += PUSH_RATE * (WRIST_ZONE - off.abs()) * off.signum();
             }
         }
         b
@@ -213,6 +214,10 @@ impl Arm for Fr3 {
             .collect()
     }
 
+    fn avoidance(&self, q: &Q) -> Q {
+        avoidance(q)
+    }
+
     fn alternatives(&self, q: &Q) -> Vec<Q> {
         // Joint 5 turned half a turn either way and joint 6 mirrored about π reach nearly
         // the same flange pose (exactly so without joint 7's 88 mm offset); joint 7 turns
@@ -240,7 +245,7 @@ impl Arm for Fr3 {
         // One null-space step first: the self-motion that keeps the arm from the limits;
         // the Newton steps below then correct its second-order pose error.
         let (_, j) = self.pose_and_jacobian(&q, tool);
-        let b = preference(&q, bias);
+        let b: Q = std::array::from_fn(|i| if i < DOF { bias[i] - q[i] } else { 0.0 });
         let jb: [f64; 6] = std::array::from_fn(|r| (0..DOF).map(|k| j[r][k] * b[k]).sum());
         if let Some(z) = solve_spd6(&jjt(&j, DAMPING2), &jb) {
             let back = jt(&j, &z);

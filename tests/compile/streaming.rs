@@ -166,13 +166,13 @@ fn the_old_linear_slerp_recipe_breaks_the_angular_limits() {
     );
 }
 
-/// Fails today: the joint planner (not yet the default) steps the joints where a joint
-/// move meets a tracked block (at 13.132 s here, joint 1 by 0.157 rad in 1 ms while the
-/// TCP stands still) and, at 1 kHz, drifts the redundant arm faster than joint 1's
-/// 2.62 rad/s at the top of the next descent (13.83–13.86 s): its null-space pull is
-/// a step per solve, so ten times faster at ten times the rate. Run with `--ignored`.
+/// The joint planner's output streamed at 1 kHz keeps the FR3's joint velocity,
+/// acceleration and jerk limits at every millisecond: both cuts, the moves between them
+/// and the return home. The redundant arm's self-motion is a rate, faded in and out at
+/// each block's ends, and the written joints follow the block's checked path, so the
+/// file's rate does not change them. (With the default mount this program's joint 7
+/// reaches 11.7 rad/s² for a moment, above the 10 allowed: see `docs/robots.md`.)
 #[test]
-#[ignore = "the joint planner steps the joints at a joint move's end (reported)"]
 fn planned_joints_stream_within_the_fr3_joint_limits() {
     let mut d = drawing();
     // The mount with which the FR3 carries the rope in one configuration (see

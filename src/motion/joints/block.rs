@@ -64,7 +64,10 @@ pub struct Planned {
 }
 
 impl Planned {
-    /// The coarse path at block time `t`, linearly interpolated (clamped to its ends).
+    /// The coarse path at block time `t` (clamped to its ends): a Catmull-Rom spline
+    /// through its postures, continuous in velocity, so that a path followed toward it
+    /// at a finer period has no acceleration steps at the coarse knots. The end
+    /// tangents are zero: a block starts and ends at rest.
     pub fn at(&self, t: f64) -> Q {
         let n = self.path.len();
         if n < 2 || self.step <= 0.0 {
@@ -72,9 +75,22 @@ impl Planned {
         }
         let x = (t / self.step).clamp(0.0, (n - 1) as f64);
         let k = (x.floor() as usize).min(n - 2);
-        let f = x - k as f64;
+        let u = x - k as f64;
         let (a, b) = (&self.path[k], &self.path[k + 1]);
-        std::array::from_fn(|i| a[i] + f * (b[i] - a[i]))
+        // Tangents (per knot interval), zero at the ends.
+        let tangent = |j: usize, i: usize| -> f64 {
+            if j == 0 || j + 1 >= n {
+                0.0
+            } else {
+                0.5 * (self.path[j + 1][i] - self.path[j - 1][i])
+            }
+        };
+        let (u2, u3) = (u * u, u * u * u);
+        let (h00, h10) = (2.0 * u3 - 3.0 * u2 + 1.0, u3 - 2.0 * u2 + u);
+        let (h01, h11) = (-2.0 * u3 + 3.0 * u2, u3 - u2);
+        std::array::from_fn(|i| {
+            h00 * a[i] + h10 * tangent(k, i) + h01 * b[i] + h11 * tangent(k + 1, i)
+        })
     }
 }
 
@@ -116,6 +132,16 @@ pub enum BlockFailure {
         /// The speed (rad/s).
         speed: f64,
     },
+    /// Following the block needs `joint` to accelerate at `accel` (rad/s²) at block time
+    /// `t`, above [`SPEED_FRACTION`] of its acceleration limit.
+    JointAcceleration {
+        /// Block time (s).
+        t: f64,
+        /// The joint (0-based).
+        joint: usize,
+        /// The acceleration (rad/s²).
+        accel: f64,
+    },
     /// The best posture passes within `sigma` of a singularity at block time `t`.
     Singular {
         /// Block time (s).
@@ -133,6 +159,7 @@ impl BlockFailure {
             | BlockFailure::Reconfiguration { t, .. }
             | BlockFailure::JointLimit { t, .. }
             | BlockFailure::JointSpeed { t, .. }
+            | BlockFailure::JointAcceleration { t, .. }
             | BlockFailure::Singular { t, .. } => t,
         }
     }
@@ -180,6 +207,15 @@ impl SelfMotion {
     pub const ALL: [SelfMotion; 3] = [SelfMotion::Middle, SelfMotion::Anchor, SelfMotion::Free];
 }
 
+/// Time (s) over which a block's self-motion fades in at its start and out at its end.
+pub const SELF_MOTION_RAMP: f64 = 0.5;
+
+/// A smooth step from 0 (at `x <= 0`) to 1 (at `x >= 1`), flat at both ends.
+fn ramp(x: f64) -> f64 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
 /// Rate (1/s) of [`SelfMotion::Anchor`]'s pull back to the start posture.
 pub const ANCHOR_RATE: f64 = 2.0;
 
@@ -188,6 +224,7 @@ pub const ANCHOR_RATE: f64 = 2.0;
 pub struct Tracker<'r> {
     robot: &'r RobotConfig,
     gain: f64,
+    dt: f64,
     mode: SelfMotion,
     guide: Option<&'r Planned>,
     anchor: Q,
@@ -206,6 +243,7 @@ impl<'r> Tracker<'r> {
         Tracker {
             robot,
             gain: (rate * dt).min(0.5),
+            dt,
             mode,
             guide: None,
             anchor: start,
@@ -224,28 +262,32 @@ impl<'r> Tracker<'r> {
         }
     }
 
-    /// The posture for the pose at block time `t` of a [`guided`](Self::guided) tracker
-    /// (the mode's self-motion for an unguided one).
+    /// The posture for the pose at block time `t` of a [`guided`](Self::guided) tracker.
     pub fn next_at(&mut self, target: &Raw, t: f64) -> Option<Q> {
-        match self.guide {
-            Some(g) => {
-                let bias = g.at(t);
-                self.step(target, bias)
-            }
-            None => self.next(target),
-        }
+        let bias = self.guide.map_or(self.prev, |g| g.at(t));
+        self.step(target, bias)
     }
 
     /// The posture for the next pose, or `None` if the arm cannot continue to it (the
     /// tracker then stays where it was).
-    pub fn next(&mut self, target: &Raw) -> Option<Q> {
-        let guess = self.guess();
-        let bias = match self.mode {
+    ///
+    /// The self-motion is faded in over the first [`SELF_MOTION_RAMP`] s of the block
+    /// (block time `t` of `duration`) and out over the last, so that the joints start
+    /// and end the block at rest, as the joint moves on either side do.
+    pub fn next(&mut self, target: &Raw, t: f64, duration: f64) -> Option<Q> {
+        // The self-motion starts from the last posture, not from the extrapolated guess:
+        // the extrapolation would carry the last step's self-motion on unchecked.
+        let last = self.prev;
+        let w = ramp(t / SELF_MOTION_RAMP) * ramp((duration - t) / SELF_MOTION_RAMP);
+        let gain = self.gain * w;
+        let pull: Q = match self.mode {
             SelfMotion::Anchor => {
-                std::array::from_fn(|i| guess[i] + self.gain * (self.anchor[i] - guess[i]))
+                std::array::from_fn(|i| last[i] + gain * (self.anchor[i] - last[i]))
             }
-            _ => self.robot.toward_middle(&guess, self.gain),
+            _ => self.robot.toward_middle(&last, gain),
         };
+        let away = self.robot.arm.avoidance(&last);
+        let bias = std::array::from_fn(|i| pull[i] + away[i] * self.dt * w);
         self.step(target, bias)
     }
 
@@ -265,6 +307,7 @@ impl<'r> Tracker<'r> {
         // Without the self-motion if the step with it does not converge.
         let q = arm
             .solve_near(target, tool, &guess, &bias)
+            .or_else(|| arm.solve_near(target, tool, &bias, &bias))
             .or_else(|| arm.solve_near(target, tool, &self.prev, &bias))
             .or_else(|| arm.solve_near(target, tool, &guess, &guess))?;
         self.before = Some(self.prev);
@@ -410,6 +453,7 @@ fn follow(
     let limits = robot.arm.limits();
     let n = robot.dof();
     let mut tracker = Tracker::new(robot, *start, dt, mode);
+    let duration = times.last().copied().unwrap_or(0.0);
     let (mut margin, mut margin_joint) = robot.margin_of(start);
     let mut prev = *start;
     let mut path = Vec::with_capacity(targets.len());
@@ -417,12 +461,18 @@ fn follow(
     for (k, target) in targets.iter().enumerate().skip(1) {
         let t = times[k];
         let q = tracker
-            .next(target)
+            .next(target, t, duration)
             .ok_or(BlockFailure::Unreachable { t })?;
         for i in 0..n {
             let step = (q[i] - prev[i]).abs();
             if step > JUMP_FACTOR * limits.qd_max[i] * dt {
                 return Err(BlockFailure::Reconfiguration { t, joint: i, step });
+            }
+            if let Some(b) = path.len().checked_sub(2).map(|j| path[j]) {
+                let accel = (q[i] - 2.0 * prev[i] + b[i]).abs() / (dt * dt);
+                if accel > SPEED_FRACTION * limits.qdd_max[i] {
+                    return Err(BlockFailure::JointAcceleration { t, joint: i, accel });
+                }
             }
             if step > SPEED_FRACTION * limits.qd_max[i] * dt {
                 return Err(BlockFailure::JointSpeed {

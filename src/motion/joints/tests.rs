@@ -151,7 +151,7 @@ fn follow_program(path: &str, tool: nalgebra::Isometry3<f64>) -> (usize, f64) {
     let mut tracker = Tracker::new(&robot, start, 0.01, SelfMotion::Middle);
     let (mut prev, mut lost, mut worst) = (start, 0, 0.0f64);
     for s in samples {
-        match tracker.next(&raw_pose(&s.pose)) {
+        match tracker.next(&raw_pose(&s.pose), s.t, f64::INFINITY) {
             Some(q) => {
                 for i in 0..7 {
                     let v = (q[i] - prev[i]).abs() / 0.01 / FR3_LIMITS.qd_max[i];
