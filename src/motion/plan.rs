@@ -32,6 +32,10 @@ use super::{CutPath, MotionConfig, MotionError, Pose, SegmentKind, Trajectory};
 use crate::robot::arm::Q;
 use nalgebra::Vector3;
 
+/// How much longer than the travel bounds allow a failing block's descent and lift are
+/// made, tried in turn (1: as planned first, with more seeds).
+const SLOWER: [f64; 4] = [1.0, 2.0, 3.0, 5.0];
+
 /// Most times the blocks next to a dipping joint move are raised and planned again.
 pub const RAISE_ROUNDS: usize = 4;
 /// Height a joint move's tool keeps above the clearance floor (m).
@@ -120,12 +124,15 @@ struct Block<'a> {
 }
 
 /// Builds and plans the block of `cut`, starting `raise.0` and ending `raise.1` above
-/// the travel height.
+/// the travel height, its descent and lift `slow` times as long as the travel bounds
+/// allow.
+#[allow(clippy::too_many_arguments)]
 fn block<'a>(
     config: &MotionConfig,
     cut: &'a CutPath,
     interp: &CutInterp<'a>,
     raise: (f64, f64),
+    slow: f64,
     prev: Option<&Q>,
     seeds: &[Q],
 ) -> Block<'a> {
@@ -144,7 +151,7 @@ fn block<'a>(
     if !(is_still(&End::rest(b), &to.pos) && to.w == Vector3::zeros()) {
         let (da, db, dp) = fit(&End::rest(b), &to.pos, pos_b, min);
         let (_, _, dr) = fit(&zero, &w_to, rot_b, min);
-        let d = dp.max(dr);
+        let d = dp.max(dr) * slow;
         pieces.push(Piece {
             start: 0.0,
             duration: d,
@@ -172,7 +179,7 @@ fn block<'a>(
     if !(is_still(&from.pos, &End::rest(a)) && from.w == Vector3::zeros()) {
         let (la, lb, lp) = fit(&from.pos, &End::rest(a), pos_b, min);
         let (_, _, lr) = fit(&w_from, &zero, rot_b, min);
-        let d = lp.max(lr);
+        let d = lp.max(lr) * slow;
         pieces.push(Piece {
             start: t,
             duration: d,
@@ -279,18 +286,31 @@ pub fn plan_joints<'a>(
             &cuts[i],
             &interps[i],
             raise[i],
+            1.0,
             from.as_ref(),
             &[],
         ));
     }
-    // Blocks no posture carries: again, with the home posture as a further seed.
+    // Blocks no posture carries: again, with the home posture and the posture the block
+    // before ends in as further seeds, and then with the descent and lift slowed down
+    // (where the joints would move too fast for them).
+    let mut slow = vec![1.0; cuts.len()];
     if blocks.iter().any(|b| b.joints.is_err()) {
-        if let Ok((q_home, _)) = home(config, &blocks[0], &cuts[0].poses[0]) {
-            for i in 0..blocks.len() {
+        let q_home = home(config, &blocks[0], &cuts[0].poses[0])
+            .ok()
+            .map(|h| h.0);
+        for i in 0..blocks.len() {
+            for s in SLOWER {
                 if blocks[i].joints.is_ok() {
-                    continue;
+                    break;
                 }
-                blocks[i] = block(config, &cuts[i], &interps[i], raise[i], None, &[q_home]);
+                let mut seeds: Vec<Q> = q_home.into_iter().collect();
+                if let Some(Ok(p)) = i.checked_sub(1).map(|j| blocks[j].joints.as_ref()) {
+                    seeds.push(p.joints.end);
+                }
+                let b = block(config, &cuts[i], &interps[i], raise[i], s, None, &seeds);
+                slow[i] = s;
+                blocks[i] = b;
             }
         }
     }
@@ -354,7 +374,15 @@ pub fn plan_joints<'a>(
                 let start = joints(&blocks[i]).start;
                 (
                     i,
-                    block(config, &cuts[i], &interps[i], raise[i], Some(&start), &[]),
+                    block(
+                        config,
+                        &cuts[i],
+                        &interps[i],
+                        raise[i],
+                        slow[i],
+                        Some(&start),
+                        &[],
+                    ),
                 )
             })
             .collect();
