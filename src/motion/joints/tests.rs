@@ -204,23 +204,38 @@ fn the_mount_decides_whether_the_fr3_follows_the_rope() {
     let mut cfg = MotionConfig::from_settings(&drawing.settings, 0.01);
     cfg.robot.tool = Raw::from_iso(&forward);
     let traj = build_joints(&paths, &cfg).expect("the FR3 carries the rope");
+    let worst = fk_matches_and_worst_speed(&traj, &forward);
+    assert!(worst <= 1.0, "joint speed {worst:.2} x the limit");
+    assert_no_issues(&traj, &drawing);
+}
+
+/// Asserts that every sample's joints reproduce its pose (FK(q) · tool within 0.01 mm
+/// and 0.01°); returns the worst joint speed over the FR3's limit.
+fn fk_matches_and_worst_speed(
+    traj: &crate::motion::Trajectory,
+    tool: &nalgebra::Isometry3<f64>,
+) -> f64 {
     let mut prev = traj.samples[0].joints;
+    let mut worst = 0.0f64;
     for s in &traj.samples {
-        let fk = crate::robot::tool_pose(&s.joints, &forward);
-        assert!(
-            (fk.translation.vector - s.pose.position).norm() < 1e-5,
-            "at {} s",
-            s.t
-        );
-        assert!(fk.rotation.angle_to(&s.pose.orientation) < 0.01f64.to_radians());
+        let fk = crate::robot::tool_pose(&s.joints, tool);
+        let dp = (fk.translation.vector - s.pose.position).norm();
+        assert!(dp < 1e-5, "FK off by {dp} m at {} s", s.t);
+        let dr = fk.rotation.angle_to(&s.pose.orientation);
+        assert!(dr < 0.01f64.to_radians(), "{dr} rad at {} s", s.t);
         for i in 0..7 {
-            let v = (s.joints[i] - prev[i]).abs() / traj.period;
-            assert!(v <= FR3_LIMITS.qd_max[i], "joint {} at {v} rad/s", i + 1);
+            let v = (s.joints[i] - prev[i]).abs() / traj.period / FR3_LIMITS.qd_max[i];
+            worst = worst.max(v);
         }
         prev = s.joints;
     }
+    worst
+}
+
+/// Asserts that the trajectory passes every Cartesian check of the program's settings.
+fn assert_no_issues(traj: &crate::motion::Trajectory, drawing: &crate::drawing::Drawing) {
     let issues = crate::motion::check(
-        &traj,
+        traj,
         &crate::motion::Thresholds::from_settings(&drawing.settings),
     );
     assert!(
@@ -249,29 +264,8 @@ fn a_wound_up_example_is_carried_within_the_joint_speeds() {
     let cfg = MotionConfig::from_settings(&drawing.settings, 0.01);
     let tool = cfg.robot.tool.to_iso();
     let traj = build_joints(&paths, &cfg).expect("the FR3 carries the program");
-    let mut prev = traj.samples[0].joints;
-    let mut worst = 0.0f64;
-    for s in &traj.samples {
-        let fk = crate::robot::tool_pose(&s.joints, &tool);
-        let dp = (fk.translation.vector - s.pose.position).norm();
-        assert!(dp < 1e-5, "FK off by {dp} m at {} s", s.t);
-        let dr = fk.rotation.angle_to(&s.pose.orientation);
-        assert!(dr < 0.01f64.to_radians(), "{dr} rad at {} s", s.t);
-        for i in 0..7 {
-            let v = (s.joints[i] - prev[i]).abs() / traj.period / FR3_LIMITS.qd_max[i];
-            worst = worst.max(v);
-        }
-        prev = s.joints;
-    }
+    let worst = fk_matches_and_worst_speed(&traj, &tool);
     println!("flower: worst joint speed {worst:.2} x the FR3's limit");
     assert!(worst <= 1.0, "joint speed {worst:.2} x the limit");
-    let issues = crate::motion::check(
-        &traj,
-        &crate::motion::Thresholds::from_settings(&drawing.settings),
-    );
-    assert!(
-        issues.is_empty(),
-        "{:?}",
-        issues.first().map(|i| i.message())
-    );
+    assert_no_issues(&traj, &drawing);
 }
