@@ -160,6 +160,21 @@ pub struct Settings {
     pub tool: Tool,
     /// Program-wide override defaults.
     pub defaults: Overrides,
+    /// Where the header statements that place the robot were written.
+    #[serde(skip)]
+    pub spans: HeaderSpans,
+}
+
+/// Spans of the header settings that later stages report at (`Span::default()` where the
+/// program does not set them).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct HeaderSpans {
+    /// `home at=`.
+    pub home: Span,
+    /// `robot start=`.
+    pub start: Span,
+    /// `workpiece origin=`.
+    pub origin: Span,
 }
 
 /// One frame of the pattern call chain that produced a cut.

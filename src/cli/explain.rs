@@ -13,7 +13,7 @@ use super::check::{
     load_with_library, print_diagnostic_list, print_stdout, MessageFormat, WithLibrary,
 };
 use super::table::{render, stdout_colour, Style};
-use crate::compile::explain::{explain, Explanation};
+use crate::compile::explain::{explain, Explanation, JointFacts};
 use crate::compile::program::adapt_all;
 use crate::diag::Diagnostic;
 use clap::Args;
@@ -85,7 +85,7 @@ fn mm(v: f64, decimals: usize) -> String {
     }
 }
 
-const HEADER: [&str; 15] = [
+const HEADER: [&str; 16] = [
     "#",
     "source",
     "patterns",
@@ -101,10 +101,33 @@ const HEADER: [&str; 15] = [
     "tilt deg",
     "plane mm",
     "time s",
+    "joint margin",
 ];
-const RIGHT: [bool; 15] = [
+const RIGHT: [bool; 16] = [
     true, false, false, false, true, false, true, true, true, false, true, true, true, true, true,
+    false,
 ];
+
+/// The joint column: the smallest joint margin and its joint (`j7 0.42 rad`, with `×1.25`
+/// when the planner slowed the cut), the error code of a cut the arm cannot carry, or `-`.
+fn joint_margin(j: &JointFacts) -> String {
+    match j {
+        JointFacts::Planned {
+            margin,
+            joint,
+            slowdown,
+        } => {
+            let slow = if *slowdown > 1.0 {
+                format!(" ×{slowdown}")
+            } else {
+                String::new()
+            };
+            format!("j{joint} {margin:.2} rad{slow}")
+        }
+        JointFacts::Failed { code, .. } => code.clone(),
+        JointFacts::NotPlanned => "-".into(),
+    }
+}
 
 /// The table of `e`: a header, one row per cut, a legend and a summary.
 pub fn table(e: &Explanation, colour: bool) -> String {
@@ -145,6 +168,7 @@ pub fn table(e: &Explanation, colour: bool) -> String {
                 c.duration,
                 if c.slowed.is_some() { "+" } else { "" }
             ),
+            joint_margin(&c.joints),
         ]);
     }
     let ood = |r: usize| r > 0 && e.cuts[r - 1].out_of_distribution;

@@ -62,7 +62,8 @@ pub enum Command {
     /// Example: `carvec cuts rope.carve --json`
     Cuts(cuts::CutsArgs),
     /// Explain each cut: skill, posterior, log-likelihood against the training range,
-    /// depth, adjustments, duration (`--json` for tools).
+    /// depth, adjustments, duration, and the arm's smallest joint margin (or the error
+    /// that stops it) (`--json` for tools).
     /// Example: `carvec explain rope.carve`
     Explain(explain::ExplainArgs),
     /// Demonstration sets: `carvec demos synth` generates the synthetic one.

@@ -63,7 +63,7 @@ fn salvage(drawing: &Drawing, model: &SkillModel) -> Salvage {
     }
     let config = MotionConfig::from_settings(&drawing.settings, DEFAULT_PERIOD);
     let paths: Vec<_> = cuts.iter().map(|c| c.path.clone()).collect();
-    let trajectory = match motion::build(&paths, &config) {
+    let trajectory = match motion::build_joints(&paths, &config) {
         Ok(t) => t,
         Err(e) => {
             return Salvage {
@@ -75,7 +75,8 @@ fn salvage(drawing: &Drawing, model: &SkillModel) -> Salvage {
         }
     };
     let last = drawing.cuts.len() - 1;
-    for issue in motion::check(&trajectory, &Thresholds::from_settings(&drawing.settings)) {
+    let thresholds = Thresholds::from_settings(&drawing.settings);
+    for issue in motion::check::check_with_joints(&trajectory, &thresholds, &config.robot) {
         let cut = issue.location.responsible_cut().unwrap_or(last);
         let list = problems.entry(cut).or_default();
         let name = issue.kind.name().to_string();

@@ -29,7 +29,11 @@ pub fn code(kind: IssueKind) -> Code {
         IssueKind::AngularAcceleration => codes::ANGULAR_ACCELERATION_LIMIT,
         IssueKind::PositionJump => codes::POSITION_JUMP,
         IssueKind::OrientationJump => codes::ORIENTATION_JUMP,
-        IssueKind::OutOfReach => codes::OUT_OF_REACH,
+        IssueKind::JointPosition => codes::JOINT_POSITION_LIMIT,
+        IssueKind::JointSpeed => codes::JOINT_SPEED_LIMIT,
+        IssueKind::JointAcceleration => codes::JOINT_ACCELERATION_LIMIT,
+        IssueKind::JointJerk => codes::JOINT_JERK_LIMIT,
+        IssueKind::Collision => codes::CELL_COLLISION,
         IssueKind::NotAtRest => codes::NOT_AT_REST,
         IssueKind::Timing => codes::SAMPLE_TIMING,
         IssueKind::NonFinite => codes::NON_FINITE_POSE,
@@ -103,9 +107,16 @@ pub fn help(issue: &Issue) -> Option<String> {
              (the limit is per sample)"
                 .to_string()
         }
-        IssueKind::OutOfReach => "place the board nearer the robot with `workpiece origin=...` \
-             (the robot base frame, in front of the arm), or `home at=...` if the home pose is \
-             the one out of reach"
+        IssueKind::JointPosition
+        | IssueKind::JointSpeed
+        | IssueKind::JointAcceleration
+        | IssueKind::JointJerk => "slow the cut with a lower `speed=`, or move or turn the board \
+             (`workpiece origin=`, `heading=`) so that the arm works in front of its base; \
+             `carvec explain` shows each cut's joint margin"
+            .to_string(),
+        IssueKind::Collision => "move the board away from the robot's base (`workpiece \
+             origin=`), or give its true `thickness` and `size` (the checks place the table \
+             and the board from them)"
             .to_string(),
         _ => return None,
     })
@@ -202,6 +213,7 @@ mod tests {
             t: first as f64 * 0.01,
             value,
             limit: 1.0,
+            part: 0,
         };
         let merged = worst_per_kind_and_place(vec![
             issue(1.5, 10, 0),

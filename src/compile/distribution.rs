@@ -29,13 +29,15 @@ fn xyzw(q: &UnitQuaternion<f64>) -> [f64; 4] {
 }
 
 /// The distribution of adapted cut `a` (of drawn cut `cut`), whose path starts at program
-/// time `start` (s).
+/// time `start` (s) and is followed `slowdown` times slower than adapted (1: as adapted;
+/// more where the joint planner slowed it).
 pub fn distribution(
     a: &AdaptedCut,
     cut: &Cut,
     settings: &Settings,
     model: &SkillModel,
     start: f64,
+    slowdown: f64,
 ) -> CutDistribution {
     let t = &model.trajectory;
     let c = &model.library.components[a.component];
@@ -56,7 +58,7 @@ pub fn distribution(
         cut_phases: [c.cut_start, c.cut_end],
         phase_to_time: path_phases()
             .zip(&a.path.times)
-            .map(|(z, lt)| [z, start + lt])
+            .map(|(z, lt)| [z, start + lt * slowdown])
             .collect(),
         frame_origin: frame.translation.vector.into(),
         frame_orientation: xyzw(&frame.rotation),

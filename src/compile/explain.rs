@@ -6,12 +6,17 @@
 //! joined and checked. For every adapted cut it gathers where the cut was written, the
 //! skill (recognised or forced), the posterior of every skill, the log-likelihood against
 //! the library's training range and the out-of-distribution threshold, the adjustments
-//! and the timing, and, for tools, the observations, the local frame and the conditioned
-//! mean weights. The JSON form is documented in `docs/compile.md`.
+//! and the timing, what the joint planner says of it (its smallest joint margin, or the
+//! error that stops it: planned apart from the checks, so a failing program is explained
+//! too), and, for tools, the observations, the local frame and the conditioned mean
+//! weights. The JSON form is documented in `docs/compile.md`.
 
 use super::adapt::{local_frame, workpiece_frame, AdaptedCut};
 use super::program::ood_threshold;
+use super::program::DEFAULT_PERIOD;
 use crate::drawing::Drawing;
+use crate::motion::travel::MAX_STREAMED_SAMPLES;
+use crate::motion::{self, CutPath, MotionConfig};
 use crate::skills::SkillModel;
 use crate::span::SourceMap;
 use nalgebra::{Isometry3, Vector3};
@@ -146,12 +151,39 @@ pub struct CutFacts {
     /// How many times longer the cutting segment was made to stay within the arm's
     /// limits (`None`: timed from the demonstrations or the cut's `speed`).
     pub slowed: Option<f64>,
+    /// What the joint planner says about the cut.
+    pub joints: JointFacts,
     /// The cut's local frame.
     pub frame: Frames,
     /// The observations conditioned on (the cut's `samples`).
     pub observations: ObservationsOut,
     /// Conditioned (posterior) mean weights, `D · L` values, DoF-major as in the library.
     pub weights: Vec<f64>,
+}
+
+/// What the joint planner says about one cut (`status` in `--json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum JointFacts {
+    /// The arm carries the cut's block.
+    Planned {
+        /// Smallest distance of any joint from its position limit along the block (rad).
+        margin: f64,
+        /// The joint with that margin (1-based, as in messages).
+        joint: usize,
+        /// How many times slower than adapted the planner made the cut (1: not slowed).
+        slowdown: f64,
+    },
+    /// No posture carries the block: the error a compile reports at the cut.
+    Failed {
+        /// The diagnostic code (`E0740`–`E0748`).
+        code: String,
+        /// Its message.
+        message: String,
+    },
+    /// Not planned: a cut did not adapt, or the program failed as a whole (for example a
+    /// home pose out of reach), or another cut's failure stopped the planner first.
+    NotPlanned,
 }
 
 /// Totals over the explained cuts.
@@ -214,9 +246,11 @@ pub fn explain(
             cut_length_mean: c.cut_length.mean,
         })
         .collect();
+    let joints = joint_facts(drawing, cuts);
     let facts: Vec<CutFacts> = cuts
         .iter()
-        .map(|a| cut_facts(drawing, sources, model, &skills, a))
+        .zip(joints)
+        .map(|(a, j)| cut_facts(drawing, sources, model, &skills, a, j))
         .collect();
     let mut per_skill = vec![0usize; skills.len()];
     for a in cuts {
@@ -250,6 +284,44 @@ pub fn explain(
     }
 }
 
+/// The joint planner's facts for each adapted cut (in the order of `cuts`): the program
+/// planned as `carvec FILE -o OUT` plans it, when every cut adapted.
+fn joint_facts(drawing: &Drawing, cuts: &[AdaptedCut]) -> Vec<JointFacts> {
+    let mut out = vec![JointFacts::NotPlanned; cuts.len()];
+    if cuts.is_empty() || cuts.len() != drawing.cuts.len() {
+        return out;
+    }
+    let config = MotionConfig::from_settings(&drawing.settings, DEFAULT_PERIOD);
+    let paths: Vec<CutPath> = cuts.iter().map(|c| c.path.clone()).collect();
+    match motion::plan_joints(&paths, &config, MAX_STREAMED_SAMPLES) {
+        Ok(plan) => {
+            let slowed = plan.slowed_cuts();
+            for (cut, margin, joint) in plan.cut_margins() {
+                let slowdown = slowed.iter().find(|s| s.0 == cut).map_or(1.0, |s| s.1);
+                out[cut] = JointFacts::Planned {
+                    margin,
+                    joint: joint + 1,
+                    slowdown,
+                };
+            }
+        }
+        Err(e) => {
+            let diags = super::joint_checks::diagnostics(&e, drawing, &config.robot);
+            if let motion::MotionError::Joints(failures) = &e {
+                for (f, d) in failures.iter().zip(diags) {
+                    if let motion::plan::JointFailure::Cut { cut, .. } = f {
+                        out[*cut] = JointFacts::Failed {
+                            code: d.code.id.to_string(),
+                            message: d.message.clone(),
+                        };
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
 /// True when the adapted cut is out of distribution: its recognised skill's
 /// log-likelihood is below that skill's [`ood_threshold`] (the W0701 warning).
 pub fn is_out_of_distribution(model: &SkillModel, a: &AdaptedCut) -> bool {
@@ -275,6 +347,7 @@ fn cut_facts(
     model: &SkillModel,
     skills: &[SkillFacts],
     a: &AdaptedCut,
+    joints: JointFacts,
 ) -> CutFacts {
     let cut = &drawing.cuts[a.index];
     let rec = &a.recognition;
@@ -316,6 +389,7 @@ fn cut_facts(
         cutting_time: a.clock.cut_end() - a.clock.cut_start(),
         deviation: a.deviation,
         slowed: a.slowed,
+        joints,
         frame: Frames {
             workpiece: Frame::from_isometry(&workpiece),
             base: Frame::from_isometry(&base),

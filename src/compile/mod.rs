@@ -11,6 +11,7 @@ pub mod adapt;
 pub mod checks;
 pub mod distribution;
 pub mod explain;
+pub mod joint_checks;
 pub mod program;
 pub mod stream;
 pub mod timing;

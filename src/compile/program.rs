@@ -12,9 +12,9 @@ use crate::drawing::{Cut, Drawing, SkillsChoice};
 use crate::library::builtin::{builtin_model, BUILTIN_NAME};
 use crate::library::load_library;
 use crate::motion::format::{CutMeta, Meta, Setup, ToolInfo};
+use crate::motion::travel::MAX_SAMPLES;
 use crate::motion::{self, MotionConfig, Thresholds, Trajectory};
 use crate::skills::SkillModel;
-use crate::span::Span;
 
 /// Default output sample period (s): 100 Hz. A Franka controller runs at 1 kHz and
 /// interpolates a reference trajectory; 10 ms keeps files small and is far finer than
@@ -214,16 +214,16 @@ pub fn compile(drawing: &Drawing, opts: &CompileOptions) -> (Option<Compiled>, V
     }
     let config = MotionConfig::from_settings(&drawing.settings, opts.period);
     let paths: Vec<_> = cuts.iter().map(|c| c.path.clone()).collect();
-    let trajectory = match motion::build(&paths, &config) {
-        Ok(t) => t,
+    let (trajectory, slowed) = match motion::plan_joints(&paths, &config, MAX_SAMPLES) {
+        Ok(plan) => (plan.trajectory(), plan.slowed_cuts()),
         Err(e) => {
-            let span = drawing.cuts.last().map_or(Span::default(), |c| c.span);
-            diags.push(Diagnostic::error(codes::MOTION_FAILED, span, e.to_string()));
+            diags.extend(super::joint_checks::diagnostics(&e, drawing, &config.robot));
             return (None, diags);
         }
     };
     // One message per kind of problem and place (the worst run), each with its own code.
-    let issues = motion::check(&trajectory, &Thresholds::from_settings(&drawing.settings));
+    let thresholds = Thresholds::from_settings(&drawing.settings);
+    let issues = motion::check::check_with_joints(&trajectory, &thresholds, &config.robot);
     diags.extend(checks::diagnostics(issues, drawing));
     if diags.iter().any(Diagnostic::is_error) {
         return (None, diags);
@@ -243,7 +243,10 @@ pub fn compile(drawing: &Drawing, opts: &CompileOptions) -> (Option<Compiled>, V
     }
     let cut_meta = cuts
         .iter()
-        .map(|c| cut_meta(c, drawing, model, starts[c.index]))
+        .map(|c| {
+            let slowdown = slowed.iter().find(|s| s.0 == c.index).map_or(1.0, |s| s.1);
+            cut_meta(c, drawing, model, starts[c.index], slowdown)
+        })
         .collect();
     (
         Some(Compiled {
@@ -256,7 +259,15 @@ pub fn compile(drawing: &Drawing, opts: &CompileOptions) -> (Option<Compiled>, V
     )
 }
 
-fn cut_meta(a: &AdaptedCut, drawing: &Drawing, model: &SkillModel, start: f64) -> CutMeta {
+/// A cut's metadata; `slowdown` is how many times slower than adapted the joint planner
+/// made it (1: not slowed).
+fn cut_meta(
+    a: &AdaptedCut,
+    drawing: &Drawing,
+    model: &SkillModel,
+    start: f64,
+    slowdown: f64,
+) -> CutMeta {
     let cut = &drawing.cuts[a.index];
     let c = &model.library.components[a.component];
     CutMeta {
@@ -272,8 +283,16 @@ fn cut_meta(a: &AdaptedCut, drawing: &Drawing, model: &SkillModel, start: f64) -
             "tool_tilt_rad": cut.overrides.tool_tilt,
             "duration_s": a.clock.duration(),
             "slowed": a.slowed,
+            "joint_slowdown": slowdown,
             "patterns": cut.call_chain.iter().map(|f| f.pattern.clone()).collect::<Vec<_>>(),
         }),
-        distribution: Some(distribution(a, cut, &drawing.settings, model, start)),
+        distribution: Some(distribution(
+            a,
+            cut,
+            &drawing.settings,
+            model,
+            start,
+            slowdown,
+        )),
     }
 }

@@ -14,13 +14,12 @@
 
 use super::checks;
 use super::program::{adapt_all, resolve_library, CompileOptions};
-use crate::diag::{codes, Diagnostic};
+use crate::diag::Diagnostic;
 use crate::drawing::Drawing;
 use crate::motion::check::{Checker, BLOCK};
 use crate::motion::format::{Facts, Format, Meta, RowWriter, Setup, ToolInfo};
 use crate::motion::travel::MAX_STREAMED_SAMPLES;
 use crate::motion::{self, CutPath, Hemisphere, MotionConfig, Thresholds};
-use crate::span::Span;
 use std::io::Write;
 use std::path::Path;
 
@@ -98,11 +97,10 @@ pub fn compile_to_writer(
     // Only the paths are needed from here on.
     let paths: Vec<CutPath> = cuts.into_iter().map(|c| c.path).collect();
     let config = MotionConfig::from_settings(&drawing.settings, opts.period);
-    let plan = match motion::plan(&paths, &config, MAX_STREAMED_SAMPLES) {
+    let plan = match motion::plan_joints(&paths, &config, MAX_STREAMED_SAMPLES) {
         Ok(p) => p,
         Err(e) => {
-            let span = drawing.cuts.last().map_or(Span::default(), |c| c.span);
-            diags.push(Diagnostic::error(codes::MOTION_FAILED, span, e.to_string()));
+            diags.extend(super::joint_checks::diagnostics(&e, drawing, &config.robot));
             return (Outcome::Stopped, diags);
         }
     };
@@ -114,7 +112,7 @@ pub fn compile_to_writer(
     };
     let thresholds = Thresholds::from_settings(&drawing.settings);
     let n = plan.len();
-    let mut checker = Checker::new(&thresholds, plan.period());
+    let mut checker = Checker::new(&thresholds, plan.period()).with_joints(plan.robot());
     let mut hemisphere = Hemisphere::default();
     let mut block = Vec::with_capacity(BLOCK.min(n));
     plan.sample_block(0..BLOCK.min(n), &mut block);

@@ -116,7 +116,16 @@ codes! {
     ANGULAR_ACCELERATION_LIMIT = "E0717", "a tool angular acceleration beyond `limits max_angular_accel`";
     POSITION_JUMP = "E0718", "the tool moving more than 10 mm between two output samples";
     ORIENTATION_JUMP = "E0719", "the tool turning more than 5° between two output samples";
-    OUT_OF_REACH = "E0720", "a pose whose flange is farther from the arm's shoulder than the FR3 reaches";
+    // Joint-space planning, one code per kind of failure, at the cut.
+    JOINT_UNREACHABLE = "E0740", "a tool pose the arm cannot take within its joint limits";
+    JOINT_POSITION_LIMIT = "E0741", "a joint brought within the margin of its position limit, or beyond it";
+    JOINT_RECONFIGURATION = "E0742", "a cut no single arm configuration carries from start to end";
+    JOINT_SPEED_LIMIT = "E0743", "a joint that would have to turn faster than the arm allows";
+    JOINT_ACCELERATION_LIMIT = "E0744", "a joint that would have to accelerate harder than the arm allows";
+    NEAR_SINGULARITY = "E0745", "a cut that takes the arm too close to a singular posture";
+    HOME_UNREACHABLE = "E0746", "a home pose or start posture the arm cannot take within its joint limits";
+    JOINT_JERK_LIMIT = "E0747", "a written joint whose jerk is beyond the arm's limit";
+    CELL_COLLISION = "E0748", "the arm or its tool closer to its base column, the table or the board than 20 mm";
     // Internal guards: not reachable from a valid program (carvec builds the path so).
     NOT_AT_REST = "E0730", "the program not starting or ending at rest (internal guard)";
     SAMPLE_TIMING = "E0731", "sample times off the declared sample period (internal guard)";

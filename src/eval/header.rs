@@ -11,7 +11,7 @@ use super::settings::*;
 use super::value::{fmt_number, Number};
 use crate::diag::{codes, Diagnostic};
 use crate::drawing::{
-    Cut, Limits, Overrides, Robot, Settings, SkillsChoice, Tool, Travel, Workpiece,
+    Cut, HeaderSpans, Limits, Overrides, Robot, Settings, SkillsChoice, Tool, Travel, Workpiece,
 };
 use crate::span::Span;
 use crate::syntax::ast::{NamedArg, Section, SkillsSource, StmtKind};
@@ -158,6 +158,14 @@ impl Ctx {
         }
     }
 
+    /// Where `section name=` was written (`Span::default()` if it was not).
+    fn span_of(&self, section: &'static str, name: &'static str) -> Span {
+        self.header
+            .values
+            .get(&(section, name))
+            .map_or(Span::default(), |(_, s)| *s)
+    }
+
     fn point(&self, section: &'static str, name: &'static str) -> Option<Vec<f64>> {
         match self.header.values.get(&(section, name)) {
             Some((SetVal::Point(p), _)) => Some(p.clone()),
@@ -254,7 +262,9 @@ impl Ctx {
                 call_chain: c.chain,
             });
         }
-        let origin = self.point("workpiece", "origin").unwrap_or(vec![0.0, 0.0]);
+        let origin = self
+            .point("workpiece", "origin")
+            .unwrap_or(DEFAULT_ORIGIN.to_vec());
         let tool_name = match self.header.values.get(&("tool", "name")) {
             Some((SetVal::Text(t), _)) => t.clone(),
             _ => "gouge".to_string(),
@@ -311,6 +321,11 @@ impl Ctx {
             },
             tool,
             defaults: resolve(&GivenOverrides::default(), &set),
+            spans: HeaderSpans {
+                home: self.span_of("home", "at"),
+                start: self.span_of("robot", "start"),
+                origin: self.span_of("workpiece", "origin"),
+            },
         };
         (settings, cuts)
     }

@@ -83,6 +83,10 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 pub use crate::geom::DEFAULT_SAMPLES;
 /// Default height of the board's top surface in the robot base frame: the study's.
 pub const DEFAULT_SURFACE_Z: f64 = -18.2 * MM;
+/// Default robot-base position of the drawing's origin (m): 400 mm in front of the base
+/// and 60 mm to its right, where the FR3 carries every standard pattern's example with
+/// the default tool mount (a board at the base itself cannot be reached).
+pub const DEFAULT_ORIGIN: [f64; 2] = [400.0 * MM, -60.0 * MM];
 /// Default travel height above the surface.
 pub const DEFAULT_SAFE_Z: f64 = 20.0 * MM;
 /// Default travel speed.

@@ -30,6 +30,8 @@ pub struct CutInterp<'a> {
     tangents: Vec<Vector3<f64>>,
     /// The chart's orientations and their tangents, if the path stays in the chart.
     chart: Option<Chart>,
+    /// How many times slower than the path's own clock it is followed (1: as adapted).
+    scale: f64,
 }
 
 /// Orientations as rotation vectors relative to a reference orientation.
@@ -64,7 +66,35 @@ impl<'a> CutInterp<'a> {
             path,
             tangents,
             chart,
+            scale: 1.0,
         }
+    }
+
+    /// The same path followed `factor` times slower (`factor` ≥ 1 in use: a cut slowed
+    /// so that the arm's joints can follow it).
+    pub fn slowed(&self, factor: f64) -> Self {
+        CutInterp {
+            scale: self.scale * factor,
+            ..self.clone()
+        }
+    }
+
+    /// How many times slower than the adapted path this one is followed.
+    pub fn slowdown(&self) -> f64 {
+        self.scale
+    }
+
+    /// Duration on this interpolation's clock (s).
+    pub fn duration(&self) -> f64 {
+        self.path.duration() * self.scale
+    }
+
+    /// The cutting segment's start and end on this interpolation's clock (s).
+    pub fn cut_times(&self) -> (f64, f64) {
+        (
+            self.path.cut_start * self.scale,
+            self.path.cut_end * self.scale,
+        )
     }
 
     /// The interval `k` with `times[k] <= t <= times[k + 1]`.
@@ -74,8 +104,9 @@ impl<'a> CutInterp<'a> {
         k.saturating_sub(1).min(times.len() - 2)
     }
 
-    /// The pose at time `t` of the cut's own clock (clamped to the path).
+    /// The pose at time `t` of the interpolation's clock (clamped to the path).
     pub fn pose(&self, t: f64) -> Pose {
+        let t = t / self.scale;
         let k = self.interval(t);
         let (t0, t1) = (self.path.times[k], self.path.times[k + 1]);
         let h = t1 - t0;
@@ -134,26 +165,31 @@ impl<'a> CutInterp<'a> {
 
     /// Position, velocity and acceleration at the start of the path.
     pub fn start(&self) -> End {
+        let s = self.scale;
         End {
             p: self.path.poses[0].position,
-            v: self.tangents[0],
-            a: self.accel(0, false),
+            v: self.tangents[0] / s,
+            a: self.accel(0, false) / (s * s),
         }
     }
 
     /// Position, velocity and acceleration at the end of the path.
     pub fn end(&self) -> End {
         let n = self.path.poses.len();
+        let s = self.scale;
         End {
             p: self.path.poses[n - 1].position,
-            v: self.tangents[n - 1],
-            a: self.accel(n - 2, true),
+            v: self.tangents[n - 1] / s,
+            a: self.accel(n - 2, true) / (s * s),
         }
     }
 
     /// Orientation and body angular velocity at the start.
     pub fn start_rotation(&self) -> (UnitQuaternion<f64>, Vector3<f64>) {
-        (self.path.poses[0].orientation, self.body_rate(0, 0))
+        (
+            self.path.poses[0].orientation,
+            self.body_rate(0, 0) / self.scale,
+        )
     }
 
     /// Orientation and body angular velocity at the end.
@@ -161,7 +197,7 @@ impl<'a> CutInterp<'a> {
         let n = self.path.poses.len();
         (
             self.path.poses[n - 1].orientation,
-            self.body_rate(n - 1, n - 2),
+            self.body_rate(n - 1, n - 2) / self.scale,
         )
     }
 }

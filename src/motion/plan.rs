@@ -21,7 +21,7 @@
 
 use super::interp::CutInterp;
 use super::joints::block::{move_time, plan_block, raw_pose, BlockFailure, Planned};
-use super::joints::moves::{JointMove, ToolBounds};
+use super::joints::moves::{JointMove, Sweep, ToolBounds};
 use super::joints::RobotConfig;
 use super::quintic::{fit, is_still, End, Quintic};
 use super::sample::{sample, Body, Piece, Plan, Track, Turn};
@@ -36,6 +36,29 @@ use nalgebra::Vector3;
 /// made, tried in turn (1: as planned first, with more seeds).
 const SLOWER: [f64; 4] = [1.0, 2.0, 3.0, 5.0];
 
+/// How many times slower than adapted a cut whose joints would move too fast is followed,
+/// tried in turn (with its descent and lift slowed by the last of [`SLOWER`]); at most
+/// twice as slow, so that the skill's timing is kept recognisably.
+pub const CUT_SLOWER: [f64; 3] = [1.25, 1.5, 2.0];
+
+/// How fast a block is followed: its descent and lift `travel` times as long as the
+/// travel bounds allow, its cut `cut` times as long as adapted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Pace {
+    travel: f64,
+    cut: f64,
+}
+
+impl Pace {
+    const PLANNED: Pace = Pace {
+        travel: 1.0,
+        cut: 1.0,
+    };
+}
+
+/// Shortest descent onto a cut and lift off it (s).
+pub const MIN_RAMP: f64 = 0.25;
+
 /// Most times the blocks next to a dipping joint move are raised and planned again.
 pub const RAISE_ROUNDS: usize = 4;
 /// Height a joint move's tool keeps above the clearance floor (m).
@@ -49,8 +72,10 @@ pub enum JointFailure {
         /// Index of the cut.
         cut: usize,
         /// Time of the failure from the start of the cut's own path (s; negative in the
-        /// descent onto it).
+        /// descent onto it, beyond `duration` in the lift off it).
         t: f64,
+        /// Duration of the cut's own path (s).
+        duration: f64,
         /// What failed.
         failure: BlockFailure,
     },
@@ -63,45 +88,14 @@ pub enum JointFailure {
 }
 
 impl JointFailure {
-    /// A lowercase description: what fails, where, the value against the limit.
+    /// A lowercase description: what fails and where (the compile's diagnostics,
+    /// `compile::joint_checks`, give the joint, its value and the limit).
     pub fn describe(&self) -> String {
         match *self {
-            JointFailure::Cut { cut, t, failure } => {
-                let at = if t < 0.0 {
-                    format!(
-                        "{:.2} s before cut {cut} starts (in the descent onto it)",
-                        -t
-                    )
-                } else {
-                    format!("{t:.2} s into cut {cut}")
-                };
-                match failure {
-                    BlockFailure::Unreachable { .. } => {
-                        format!("the arm cannot reach the tool pose {at} within its joint limits")
-                    }
-                    BlockFailure::JointLimit { joint, value, .. } => format!(
-                        "joint {} would reach {value:.3} rad {at}, within the margin of its limit",
-                        joint + 1
-                    ),
-                    BlockFailure::Reconfiguration { joint, step, .. } => format!(
-                        "following the cut needs joint {} to jump {step:.2} rad {at}: no single arm configuration carries the whole cut",
-                        joint + 1
-                    ),
-                    BlockFailure::JointSpeed { joint, speed, .. } => format!(
-                        "joint {} would have to turn at {speed:.2} rad/s {at}, above {:.0}% of its limit",
-                        joint + 1,
-                        super::joints::block::SPEED_FRACTION * 100.0
-                    ),
-                    BlockFailure::JointAcceleration { joint, accel, .. } => format!(
-                        "joint {} would have to accelerate at {accel:.1} rad/s² {at}, above {:.0}% of its limit",
-                        joint + 1,
-                        super::joints::block::SPEED_FRACTION * 100.0
-                    ),
-                    BlockFailure::Singular { sigma, .. } => format!(
-                        "the arm passes close to a singularity {at} (smallest singular value {sigma:.3}, limit {:.3})",
-                        super::joints::block::MIN_SINGULAR_VALUE
-                    ),
-                }
+            JointFailure::Cut {
+                cut, t, failure, ..
+            } => {
+                format!("{} {t:.2} s into cut {cut}", failure.what())
             }
             JointFailure::Home { joint: Some(j) } => format!(
                 "the start posture has joint {} within the margin of its limit",
@@ -119,25 +113,31 @@ struct Block<'a> {
     pieces: Vec<Piece<'a>>,
     /// Duration of the descent before the cut's path (s).
     descent: f64,
+    /// Duration of the cut's path, slowed (s).
+    cut_duration: f64,
     duration: f64,
     joints: Result<Planned, BlockFailure>,
 }
 
 /// Builds and plans the block of `cut`, starting `raise.0` and ending `raise.1` above
-/// the travel height, its descent and lift `slow` times as long as the travel bounds
-/// allow.
+/// the travel height, at `pace`.
 #[allow(clippy::too_many_arguments)]
 fn block<'a>(
     config: &MotionConfig,
     cut: &'a CutPath,
     interp: &CutInterp<'a>,
     raise: (f64, f64),
-    slow: f64,
+    pace: Pace,
     prev: Option<&Q>,
     seeds: &[Q],
 ) -> Block<'a> {
+    let slow = pace.travel;
+    let interp = &interp.slowed(pace.cut);
     let floor = config.surface_z + config.safe_z;
-    let min = config.period;
+    // A descent or lift that only brings the tool's turning to rest is still at least
+    // MIN_RAMP long: a short stop from the cut's angular velocity and acceleration
+    // makes the wrist joints jerk (joint 7 beyond its acceleration limit on naguri_arcs).
+    let min = config.period.max(MIN_RAMP);
     let (pos_b, rot_b) = (config.pos_bounds(), config.rot_bounds());
     let zero = End::rest(Vector3::zeros());
     let to = start_state(interp);
@@ -168,13 +168,13 @@ fn block<'a>(
     let descent = t;
     pieces.push(Piece {
         start: t,
-        duration: cut.duration(),
+        duration: interp.duration(),
         kind: SegmentKind::Cut,
         cut: Some(cut.index),
-        body: Body::Cut(interp.clone(), contact(interp, cut, config.surface_z)),
+        body: Body::Cut(interp.clone(), contact(interp, config.surface_z)),
         track: None,
     });
-    t += cut.duration();
+    t += interp.duration();
     let w_from = End { v: from.w, ..zero };
     if !(is_still(&from.pos, &End::rest(a)) && from.w == Vector3::zeros()) {
         let (la, lb, lp) = fit(&from.pos, &End::rest(a), pos_b, min);
@@ -200,10 +200,11 @@ fn block<'a>(
         let p = &pieces[k];
         p.eval_pose((time - p.start).clamp(0.0, p.duration)).0
     };
-    let joints = plan_block(&config.robot, t, &pose, prev, seeds);
+    let joints = plan_block(&config.robot, t, &pose, prev, seeds, config.tool_bounds());
     Block {
         pieces,
         descent,
+        cut_duration: interp.duration(),
         duration: t,
         joints,
     }
@@ -211,15 +212,15 @@ fn block<'a>(
 
 /// The times of a cut's own clock between which its edge is below the surface, found
 /// every millisecond; the skill's cutting segment if it never is.
-fn contact(interp: &CutInterp, cut: &CutPath, surface_z: f64) -> (f64, f64) {
-    let d = cut.duration();
+fn contact(interp: &CutInterp, surface_z: f64) -> (f64, f64) {
+    let d = interp.duration();
     let n = (d / 0.001).ceil().max(1.0) as usize;
     let below = |k: usize| interp.pose(d * k as f64 / n as f64).position.z < surface_z;
     let first = (0..=n).find(|&k| below(k));
     let last = (0..=n).rev().find(|&k| below(k));
     match (first, last) {
         (Some(f), Some(l)) => (d * f as f64 / n as f64, d * l as f64 / n as f64),
-        _ => (cut.cut_start, cut.cut_end),
+        _ => interp.cut_times(),
     }
 }
 
@@ -254,7 +255,9 @@ fn home(
     let q = match near {
         Some(n) => candidates
             .into_iter()
-            .min_by(|a, b| move_time(robot, a, &n).total_cmp(&move_time(robot, b, &n))),
+            .map(|q| (move_time(robot, &q, &n, config.tool_bounds()), q))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, q)| q),
         None => candidates.into_iter().next(),
     }
     .ok_or(JointFailure::Home { joint: None })?;
@@ -275,44 +278,43 @@ pub fn plan_joints<'a>(
     let interps: Vec<CutInterp> = cuts.iter().map(CutInterp::new).collect();
     let mut raise = vec![(0.0, 0.0); cuts.len()];
     // In program order, each block continued from the posture the one before ends in.
+    // A block no posture carries is planned again at once (still continued first), with
+    // the home posture and the posture the block before ends in as further seeds, then
+    // with its descent and lift,
+    // and then the cut itself, slowed down (where the joints would move too fast), so
+    // that the block after it continues from where the repaired one ends.
+    let last = SLOWER[SLOWER.len() - 1];
+    let paces: Vec<Pace> = SLOWER
+        .map(|travel| Pace { travel, cut: 1.0 })
+        .into_iter()
+        .chain(CUT_SLOWER.map(|cut| Pace { travel: last, cut }))
+        .collect();
     let mut blocks: Vec<Block> = Vec::with_capacity(cuts.len());
+    let mut pace = vec![Pace::PLANNED; cuts.len()];
+    let mut home_seed: Option<Option<Q>> = None;
     for i in 0..cuts.len() {
         let from = blocks
             .last()
             .and_then(|b: &Block| b.joints.as_ref().ok())
             .map(|j| j.joints.end);
-        blocks.push(block(
-            config,
-            &cuts[i],
-            &interps[i],
-            raise[i],
-            1.0,
-            from.as_ref(),
-            &[],
-        ));
-    }
-    // Blocks no posture carries: again, with the home posture and the posture the block
-    // before ends in as further seeds, and then with the descent and lift slowed down
-    // (where the joints would move too fast for them).
-    let mut slow = vec![1.0; cuts.len()];
-    if blocks.iter().any(|b| b.joints.is_err()) {
-        let q_home = home(config, &blocks[0], &cuts[0].poses[0])
-            .ok()
-            .map(|h| h.0);
-        for i in 0..blocks.len() {
-            for s in SLOWER {
-                if blocks[i].joints.is_ok() {
+        let plan = |p: Pace, prev: Option<&Q>, seeds: &[Q]| {
+            block(config, &cuts[i], &interps[i], raise[i], p, prev, seeds)
+        };
+        let mut b = plan(Pace::PLANNED, from.as_ref(), &[]);
+        if b.joints.is_err() {
+            let first = blocks.first().unwrap_or(&b);
+            let q_home = *home_seed
+                .get_or_insert_with(|| home(config, first, &cuts[0].poses[0]).ok().map(|h| h.0));
+            let seeds: Vec<Q> = q_home.into_iter().chain(from).collect();
+            for &p in &paces {
+                b = plan(p, from.as_ref(), &seeds);
+                pace[i] = p;
+                if b.joints.is_ok() {
                     break;
                 }
-                let mut seeds: Vec<Q> = q_home.into_iter().collect();
-                if let Some(Ok(p)) = i.checked_sub(1).map(|j| blocks[j].joints.as_ref()) {
-                    seeds.push(p.joints.end);
-                }
-                let b = block(config, &cuts[i], &interps[i], raise[i], s, None, &seeds);
-                slow[i] = s;
-                blocks[i] = b;
             }
         }
+        blocks.push(b);
     }
     let failures: Vec<JointFailure> = blocks
         .iter()
@@ -321,6 +323,7 @@ pub fn plan_joints<'a>(
             b.joints.as_ref().err().map(|f| JointFailure::Cut {
                 cut: c.index,
                 t: f.time() - b.descent,
+                duration: b.cut_duration,
                 failure: *f,
             })
         })
@@ -332,10 +335,7 @@ pub fn plan_joints<'a>(
         home(config, &blocks[0], &cuts[0].poses[0]).map_err(|f| MotionError::Joints(vec![f]))?;
     let joints = |b: &Block| b.joints.as_ref().expect("planned").joints;
     let floor = config.surface_z + config.clearance + DIP_ALLOWANCE;
-    let bounds = ToolBounds {
-        speed: config.travel_speed,
-        angular_speed: config.travel_angular_speed,
-    };
+    let bounds = config.tool_bounds();
     // Raise the blocks next to dipping joint moves.
     for _ in 0..RAISE_ROUNDS {
         let mut redo = vec![false; blocks.len()];
@@ -379,7 +379,7 @@ pub fn plan_joints<'a>(
                         &cuts[i],
                         &interps[i],
                         raise[i],
-                        slow[i],
+                        pace[i],
                         Some(&start),
                         &[],
                     ),
@@ -403,8 +403,9 @@ const VIA_LIFTS: [f64; 4] = [0.05, 0.1, 0.2, 0.3];
 /// otherwise up from `qa`, across, and down to `qb`, at the lowest of [`VIA_LIFTS`] at
 /// which no part dips. The direct move if none clears (the checks then report it).
 fn route(robot: &RobotConfig, qa: Q, qb: Q, floor: f64, bounds: ToolBounds) -> Vec<JointMove> {
+    let clear = |s: &Sweep| s.lowest_tcp >= floor && !s.hits_cell;
     let (direct, sweep) = JointMove::new(robot, qa, qb, bounds, 0.0);
-    if sweep.lowest_tcp >= floor {
+    if clear(&sweep) {
         return vec![direct];
     }
     let lifted = |q: &Q, h: f64| -> Option<Q> {
@@ -412,17 +413,66 @@ fn route(robot: &RobotConfig, qa: Q, qb: Q, floor: f64, bounds: ToolBounds) -> V
         tcp.p[2] += h;
         robot.reach_from(&tcp, q)
     };
+    let legs_of = |postures: &[Q]| -> Option<Vec<JointMove>> {
+        let legs: Vec<(JointMove, Sweep)> = postures
+            .windows(2)
+            .map(|w| JointMove::new(robot, w[0], w[1], bounds, 0.0))
+            .collect();
+        legs.iter()
+            .all(|(_, s)| clear(s))
+            .then(|| legs.into_iter().map(|(m, _)| m).collect())
+    };
     for h in VIA_LIFTS {
         let (Some(ua), Some(ub)) = (lifted(&qa, h), lifted(&qb, h)) else {
             continue;
         };
-        let legs =
-            [(qa, ua), (ua, ub), (ub, qb)].map(|(a, b)| JointMove::new(robot, a, b, bounds, 0.0));
-        if legs.iter().all(|(_, s)| s.lowest_tcp >= floor) {
-            return legs.into_iter().map(|(m, _)| m).collect();
+        if let Some(legs) = legs_of(&[qa, ua, ub, qb]) {
+            return legs;
+        }
+        // A move that swings the tool in toward the base column: through a posture
+        // with the tool between the two ends, held out at least `VIA_RADIUS` from the
+        // base's axis.
+        if let Some(via) = held_out(robot, &ua, &ub) {
+            if let Some(legs) = legs_of(&[qa, ua, via, ub, qb]) {
+                return legs;
+            }
         }
     }
     vec![direct]
+}
+
+/// Least distance (m) from the base's axis of a via posture's tool.
+const VIA_RADIUS: f64 = 0.4;
+
+/// A posture whose tool lies midway between those of `qa` and `qb`, pushed out to at
+/// least [`VIA_RADIUS`] from the base's axis, in `qa`'s tool orientation; solved from
+/// the joint-space midpoint.
+fn held_out(robot: &RobotConfig, qa: &Q, qb: &Q) -> Option<Q> {
+    let mid: Q = std::array::from_fn(|i| 0.5 * (qa[i] + qb[i]));
+    let (a, b) = (robot.tcp(qa), robot.tcp(qb));
+    let mut target = a;
+    for i in 0..3 {
+        target.p[i] = 0.5 * (a.p[i] + b.p[i]);
+    }
+    let r = target.p[0].hypot(target.p[1]);
+    if r < VIA_RADIUS {
+        // Along the mean of the two ends' directions if the midpoint is near the axis.
+        let (x, y) = if r > 1e-3 {
+            (target.p[0] / r, target.p[1] / r)
+        } else {
+            let (ra, rb) = (a.p[0].hypot(a.p[1]), b.p[0].hypot(b.p[1]));
+            (
+                a.p[0] / ra.max(1e-9) + b.p[0] / rb.max(1e-9),
+                a.p[1] / ra.max(1e-9) + b.p[1] / rb.max(1e-9),
+            )
+        };
+        let n = x.hypot(y).max(1e-9);
+        target.p[0] = VIA_RADIUS * x / n;
+        target.p[1] = VIA_RADIUS * y / n;
+    }
+    robot
+        .reach_from(&target, &mid)
+        .filter(|q| !super::joints::moves::hits_cell(robot, q))
 }
 
 /// Places the blocks in time, joined by joint moves on the sample grid.

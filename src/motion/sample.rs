@@ -318,6 +318,39 @@ impl Plan<'_> {
     pub fn robot(&self) -> &RobotConfig {
         &self.robot
     }
+
+    /// Every sample of the plan (what [`super::build_joints`] returns).
+    pub fn trajectory(&self) -> Trajectory {
+        sample(self)
+    }
+
+    /// Each cut's smallest margin to a joint position limit along its block (its
+    /// descent, path and lift): cut index, margin (rad) and joint (0-based), in program
+    /// order.
+    pub fn cut_margins(&self) -> Vec<(usize, f64, usize)> {
+        self.tracks
+            .iter()
+            .filter_map(|t| {
+                let cut = self.pieces.get(t.first)?.cut?;
+                let j = &t.planned.joints;
+                Some((cut, j.margin, j.margin_joint))
+            })
+            .collect()
+    }
+
+    /// The cuts followed slower than adapted so that the arm's joints can follow them:
+    /// each cut's index and how many times slower, in program order.
+    pub fn slowed_cuts(&self) -> Vec<(usize, f64)> {
+        self.pieces
+            .iter()
+            .filter_map(|p| match (&p.body, p.cut) {
+                (Body::Cut(interp, _), Some(c)) if interp.slowdown() > 1.0 => {
+                    Some((c, interp.slowdown()))
+                }
+                _ => None,
+            })
+            .collect()
+    }
 }
 
 /// Keeps every quaternion of a sample stream in the hemisphere of the one before it (the

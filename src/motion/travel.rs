@@ -131,6 +131,14 @@ impl MotionConfig {
         }
     }
 
+    /// The tool's travel bounds during joint moves.
+    pub fn tool_bounds(&self) -> super::joints::moves::ToolBounds {
+        super::joints::moves::ToolBounds {
+            speed: self.travel_speed,
+            angular_speed: self.travel_angular_speed,
+        }
+    }
+
     pub(super) fn rot_bounds(&self) -> Bounds {
         Bounds {
             speed: self.travel_angular_speed,

@@ -50,6 +50,8 @@ const LIMIT_ZONE: f64 = 0.5;
 /// `q6 = π` the axes of joints 5 and 7 line up (the wrist singularity), and small turns
 /// of the tool need fast counter-rotations of joints 5 and 7.
 const WRIST_ZONE: f64 = 0.7;
+/// Within this distance (rad) of π the wrist push fades to zero, so that it is continuous.
+const WRIST_RAMP: f64 = 0.1;
 /// Rate (1/s) of the pushes away from the limits and the wrist singularity: per second,
 /// the fraction of the way into a zone the self-motion pushes back.
 const PUSH_RATE: f64 = 1.25;
@@ -128,7 +130,10 @@ fn avoidance(q: &Q) -> Q {
         if i == 5 {
             let off = q[5] - std::f64::consts::PI;
             if off.abs() < WRIST_ZONE {
-                b += PUSH_RATE * (WRIST_ZONE - off.abs()) * off.signum();
+                // Faded to zero within WRIST_RAMP of π: a push that flipped sign at π
+                // would step the joints' velocity there (an acceleration spike).
+                let fade = (off.abs() / WRIST_RAMP).min(1.0);
+                b += PUSH_RATE * (WRIST_ZONE - off.abs()) * fade * off.signum();
             }
         }
         b

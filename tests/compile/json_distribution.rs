@@ -103,8 +103,9 @@ fn json_distribution_reproduces_the_cutting_samples() {
     // The written samples are rounded to 1 µm and 1e-9 and motion interpolates between
     // the knots (cubic Hermite in position and in the rotation vector, 101 knots at equal
     // phase steps), while this evaluates the mean at the linearly interpolated phase:
-    // positions agree to a few micrometres, orientations to a few 1e-4 (0.02°; measured
-    // 5.9 µm on tour.carve).
-    assert!(worst_p < 1e-5, "position off by {worst_p} m");
+    // positions agree to some micrometres, orientations to a few 1e-4 (0.02°). Measured on
+    // tour.carve: 14.8 µm (cut 30, between knots; 5.9 µm when its samples fell elsewhere
+    // on the grid, before the joint planner moved the program's times).
+    assert!(worst_p < 2e-5, "position off by {worst_p} m");
     assert!(worst_q < 3e-4, "orientation off by {worst_q}");
 }

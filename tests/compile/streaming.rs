@@ -170,15 +170,10 @@ fn the_old_linear_slerp_recipe_breaks_the_angular_limits() {
 /// acceleration and jerk limits at every millisecond: both cuts, the moves between them
 /// and the return home. The redundant arm's self-motion is a rate, faded in and out at
 /// each block's ends, and the written joints follow the block's checked path, so the
-/// file's rate does not change them. (With the default mount this program's joint 7
-/// reaches 11.7 rad/s² for a moment, above the 10 allowed: see `docs/robots.md`.)
+/// file's rate does not change them. The compile's own joint checks run at 1 kHz too.
 #[test]
 fn planned_joints_stream_within_the_fr3_joint_limits() {
-    let mut d = drawing();
-    // The mount with which the FR3 carries the rope in one configuration (see
-    // `docs/robots.md`): the gouge pitched +60° about the flange's x axis, no spin.
-    d.settings.tool.tcp_pitch = -60f64.to_radians();
-    d.settings.tool.tcp_spin = 0.0;
+    let d = drawing();
     let (compiled, diags) = compile(&d, &opts(0.001));
     let compiled = compiled.unwrap_or_else(|| panic!("{diags:?}"));
     let paths: Vec<_> = compiled.cuts.iter().map(|c| c.path.clone()).collect();

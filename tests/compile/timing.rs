@@ -84,7 +84,7 @@ fn an_explicit_speed_is_kept_and_checked() {
     assert!(
         errors
             .iter()
-            .any(|e| e.starts_with("E0716") || e.starts_with("E0717")),
+            .any(|e| ["E0716", "E0717", "E0744"].iter().any(|c| e.starts_with(c))),
         "{errors:#?}"
     );
 }

@@ -5,14 +5,14 @@
 //! flange-to-TCP direction (the shaft runs through the flange centre to the edge). For
 //! the default `tool` the transform is the fixture the shipped demonstrations were
 //! recorded with, `GougeFixture::default()`; a program's own mount comes through the
-//! same way; the reach check (E0720) uses the same transform.
+//! same way; the joint planner and its checks use the same transform.
 
 use crate::evaluated::drawing;
 use carvec::compile::program::{compile, CompileOptions, DEFAULT_PERIOD};
 use carvec::drawing::Drawing;
 use carvec::eval::{evaluate_path, evaluate_source};
 use carvec::motion::format::{Format, Parsed, Program};
-use carvec::motion::{Pose, SegmentKind, Thresholds};
+use carvec::motion::{Pose, SegmentKind};
 use carvec::robot::{self, GougeFixture, IkOptions};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use std::path::Path;
@@ -52,6 +52,14 @@ fn header_f_t_ee(parsed: &Parsed) -> Isometry3<f64> {
         .expect("a .traj has a header")
         .tool
         .flange_to_tcp)
+}
+
+/// The flange-to-TCP transform the joint planner plans with.
+fn planner_tool(d: &Drawing) -> Isometry3<f64> {
+    carvec::motion::MotionConfig::from_settings(&d.settings, DEFAULT_PERIOD)
+        .robot
+        .tool
+        .to_iso()
 }
 
 fn assert_same(a: &Isometry3<f64>, b: &Isometry3<f64>, pos_tol: f64, rot_tol: f64) {
@@ -120,9 +128,8 @@ fn default_tool_is_the_demonstrations_fixture_and_the_arm_holds_it() {
     let held = check_with_fk(&parsed, &f);
     // The built-in skills come from demonstrations held by the arm with this fixture.
     assert!(held >= 30, "the FR3 holds only {held} of the cut poses");
-    // The reach check's flange is the same: `p + R * flange_in_tcp = (tcp * F⁻¹).p`.
-    let th = Thresholds::from_settings(&d.settings);
-    assert!((th.flange_in_tcp - f.inverse().translation.vector).norm() < 2e-6);
+    // The joint planner and its checks hold the same tool.
+    assert_same(&f, &planner_tool(&d), 2e-6, 1e-8);
     // The load goes to the header too.
     let load = parsed
         .meta
@@ -134,7 +141,7 @@ fn default_tool_is_the_demonstrations_fixture_and_the_arm_holds_it() {
 }
 
 #[test]
-fn a_programs_own_mount_reaches_the_header_and_the_reach_check() {
+fn a_programs_own_mount_reaches_the_header_and_the_joint_planner() {
     let src = "tool tcp_pitch=50deg tcp_distance=140 tcp_spin=30deg mass=0.8 com=(0, 10, 50)\n\
                workpiece origin=(480, -90)\n\
                cut line from (0, 0) to (30, 0)\n\
@@ -151,8 +158,7 @@ fn a_programs_own_mount_reaches_the_header_and_the_reach_check() {
     assert_same(&f, &fixture.f_t_ee(), 2e-6, 1e-8);
     assert_shaft_through_flange(&f, 0.140);
     check_with_fk(&parsed, &f);
-    let th = Thresholds::from_settings(&d.settings);
-    assert!((th.flange_in_tcp - f.inverse().translation.vector).norm() < 2e-6);
+    assert_same(&f, &planner_tool(&d), 2e-6, 1e-8);
     let load = parsed.meta.unwrap().tool.load.unwrap();
     assert!((load.mass - 0.8).abs() < 1e-9);
     assert!((Vector3::from(load.com) - Vector3::new(0.0, 0.01, 0.05)).norm() < 1e-9);

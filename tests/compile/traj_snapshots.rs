@@ -27,6 +27,13 @@ use std::path::Path;
 const EVERY: f64 = 0.5;
 /// Largest distance of a cutting sample from its drawn curve in the board plane (m).
 const MAX_OFF_DRAWING: f64 = 0.5e-3;
+/// Points along a curve in the board plane (m).
+type Polyline = Vec<Point2<f64>>;
+
+/// How far the drawn curves are extended along their end tangents for that check (m).
+const ENDS: f64 = 0.015;
+/// Largest distance of a cutting sample beyond a drawn end from that extension (m).
+const MAX_OFF_ENDS: f64 = 1.0e-3;
 
 /// Compiles, writes the `.traj` text and parses it back.
 fn compile_traj(name: &str, source: &str, d: &Drawing) -> (String, Parsed) {
@@ -119,19 +126,31 @@ fn check_parsed(name: &str, d: &Drawing, parsed: &Parsed) {
         let n = x.pose.orientation.norm();
         assert!((n - 1.0).abs() < 1e-6, "{name}: sample {i}: |q| = {n}");
     }
-    // Cutting segments follow their drawn curves in the board plane.
-    let drawn: Vec<Vec<Point2<f64>>> = d
+    // Cutting segments follow their drawn curves in the board plane. A cutting segment is
+    // where the edge is in the wood, which begins on the approach and ends on the retract,
+    // up to about 11 mm beyond the drawn ends along the cut's direction. Samples beside the
+    // drawn curve keep to it within MAX_OFF_DRAWING; samples beyond its ends keep within
+    // MAX_OFF_ENDS of its extension along the end tangents (`ENDS` long).
+    let curves: Vec<(Polyline, Polyline)> = d
         .cuts
         .iter()
         .map(|c| {
             let len = c.curve.length();
             let n = ((len / 0.1e-3).ceil() as usize).max(2);
-            (0..=n)
-                .map(|j| {
-                    let p = c.curve.point_at(len * j as f64 / n as f64);
-                    Point2::new(p[0], p[1])
-                })
-                .collect()
+            let at = |u: f64| {
+                let p = c.curve.point_at(u);
+                Point2::new(p[0], p[1])
+            };
+            let h = (len / n as f64).min(1e-4);
+            let (t0, t1) = ((at(h) - at(0.0)) / h, (at(len) - at(len - h)) / h);
+            let k = (ENDS / 0.1e-3).ceil() as usize;
+            let ext = |j: usize| ENDS * j as f64 / k as f64;
+            let ends = (1..=k)
+                .map(|j| at(0.0) - t0 * ext(j))
+                .chain((1..=k).map(|j| at(len) + t1 * ext(j)))
+                .collect();
+            let drawn = (0..=n).map(|j| at(len * j as f64 / n as f64)).collect();
+            (drawn, ends)
         })
         .collect();
     let w = &d.settings.workpiece;
@@ -142,13 +161,18 @@ fn check_parsed(name: &str, d: &Drawing, parsed: &Parsed) {
         if kind == SegmentKind::Cut {
             let c = cut.unwrap_or_else(|| panic!("{name}: a cutting segment without a cut"));
             carved.push(c);
+            let (drawn, ends) = &curves[c];
             for x in range {
-                let off = distance(&board_xy(d, x), &drawn[c]);
+                let p = board_xy(d, x);
+                let off = distance(&p, drawn);
+                let beyond = distance(&p, ends);
                 assert!(
-                    off <= MAX_OFF_DRAWING,
-                    "{name}: cut {c} at {:.2} s is {:.3} mm off its drawn curve",
+                    off <= MAX_OFF_DRAWING || beyond <= MAX_OFF_ENDS,
+                    "{name}: cut {c} at {:.2} s is {:.3} mm off its drawn curve ({:.3} mm off \
+                     its extension)",
                     x.t,
-                    off * 1e3
+                    off * 1e3,
+                    beyond * 1e3
                 );
             }
         }

@@ -21,8 +21,17 @@ use std::path::{Path, PathBuf};
 /// E0702 needs a library whose numbers are degenerate for a cut (a valid library is
 /// checked positive definite on loading); E0703 needs travel the motion stage cannot
 /// plan (the header's ranges rule out a zero speed) or a program of over 20 million
-/// samples (tested in the motion unit tests).
-const NOT_FROM_SOURCE: &[&str] = &["E0702", "E0703"];
+/// samples (tested in the motion unit tests). E0718 and E0719 (a 10 mm or 5° step
+/// between samples) need motion so fast that the joint planner stops it first (E0744);
+/// E0742 (a configuration change inside a cut) is what the planner's continuation
+/// avoids: no program tried reaches it before another joint check. [`joint_checks_render_with_their_codes`] and the motion unit tests
+/// reach the sample-level joint codes by corrupting a compiled trajectory.
+const NOT_FROM_SOURCE: &[&str] = &["E0702", "E0703", "E0718", "E0719", "E0742"];
+
+/// Sample-level joint codes no program the planner writes reaches (it keeps joint speeds
+/// at 90% of the limits and its moves far below the jerk limit): rendered by
+/// [`joint_checks_render_with_their_codes`] from a corrupted trajectory instead.
+const BY_CORRUPTION: &[&str] = &["E0743", "E0747"];
 
 fn compile_stage(id: &str) -> bool {
     ["E06", "E07", "W07"].iter().any(|p| id.starts_with(p))
@@ -108,6 +117,7 @@ fn every_compile_code_has_a_case_or_a_guard_test() {
         .map(|c| c.id)
         .filter(|id| compile_stage(id) && !seen.contains(id))
         .filter(|id| !internal.contains(id) && !NOT_FROM_SOURCE.contains(id))
+        .filter(|id| !BY_CORRUPTION.contains(id))
         .collect();
     assert!(
         missing.is_empty(),
@@ -173,5 +183,52 @@ fn internal_guards_render_with_their_codes() {
         omit_expression => true,
     }, {
         insta::assert_snapshot!("internal_guards", text);
+    });
+}
+
+/// The joint checks on written samples, reached by corrupting a compiled trajectory's
+/// joints (the planner keeps every program it writes within them): a joint beyond its
+/// limit (E0741), a one-sample joint step (speed E0743, acceleration E0744, jerk E0747),
+/// each at the responsible cut, naming the joint and its limit.
+#[test]
+fn joint_checks_render_with_their_codes() {
+    use carvec::motion::check::check_with_joints;
+    use carvec::motion::{MotionConfig, Thresholds};
+    let path = Path::new("tests/compile_ui/guards/two_cuts.carve");
+    let ev = evaluate_path(path);
+    let drawing = ev.drawing.as_ref().expect("the guard program evaluates");
+    let opts = CompileOptions {
+        period: DEFAULT_PERIOD,
+        source: path.display().to_string(),
+    };
+    let (compiled, diags) = compile(drawing, &opts);
+    assert!(diags.is_empty(), "{diags:?}");
+    let mut traj = compiled.expect("the guard program compiles").trajectory;
+    let config = MotionConfig::from_settings(&drawing.settings, DEFAULT_PERIOD);
+    let th = Thresholds::from_settings(&drawing.settings);
+    assert!(check_with_joints(&traj, &th, &config.robot).is_empty());
+    let s = &mut traj.samples;
+    let cut_sample = |cut: usize| {
+        s.iter()
+            .position(|x| x.kind == SegmentKind::Cut && x.cut == Some(cut))
+            .expect("the cut has samples")
+    };
+    let (a, b) = (cut_sample(0), cut_sample(1));
+    s[a + 20].joints[6] = 3.1; // beyond joint 7's 3.0159 rad
+    s[b + 20].joints[0] += 0.05; // 5 rad/s for one sample
+    let diags = checks::diagnostics(check_with_joints(&traj, &th, &config.robot), drawing);
+    let codes: BTreeSet<&str> = diags.iter().map(|d| d.code.id).collect();
+    for &code in ["E0741", "E0744"].iter().chain(BY_CORRUPTION) {
+        assert!(codes.contains(code), "{code} missing from {codes:?}");
+    }
+    let text = render_all(&diags, &ev.sources, RenderOptions { color: false });
+    assert!(text.contains("joint 7 reaches 3.100 rad"), "{text}");
+    assert!(text.contains("joint 1 turns at"), "{text}");
+    insta::with_settings!({
+        snapshot_path => "../compile_ui/snapshots",
+        prepend_module_to_snapshot => false,
+        omit_expression => true,
+    }, {
+        insta::assert_snapshot!("joint_checks", text);
     });
 }

@@ -319,19 +319,6 @@ fn side_tilt_on_cut_paths_only() {
 }
 
 #[test]
-fn out_of_reach() {
-    let mut t = good();
-    for s in &mut t.samples {
-        s.pose.position.x += 0.8;
-    }
-    let i = issues(&t);
-    assert_eq!(kinds(&i), vec![IssueKind::OutOfReach], "{i:#?}");
-    assert_eq!(i.len(), 5, "every part of the program is out of reach");
-    assert!(i.iter().all(|x| x.value > 0.86 && x.limit == 0.86));
-    assert!(i[0].message().contains("from the arm's shoulder"));
-}
-
-#[test]
 fn timing() {
     let mut t = good();
     t.samples[77].t += 0.003;

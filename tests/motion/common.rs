@@ -60,6 +60,7 @@ pub fn settings(home: Option<[f64; 3]>) -> Settings {
             samples: 20,
             speed: None,
         },
+        spans: Default::default(),
     }
 }
 

@@ -36,13 +36,23 @@ pub enum IssueKind {
     /// A cut's path leans the blade to one side (its x-axis out of the board plane) more
     /// than the side-tilt limit.
     SideTilt,
-    /// The flange is farther from the arm's shoulder than the arm reaches.
-    OutOfReach,
+    /// A joint beyond its position limit (`part`: the joint).
+    JointPosition,
+    /// A joint turning faster than its velocity limit (`part`: the joint).
+    JointSpeed,
+    /// A joint accelerating harder than its acceleration limit (`part`: the joint).
+    JointAcceleration,
+    /// A joint's jerk beyond its limit (`part`: the joint).
+    JointJerk,
+    /// The arm or its tool closer to the cell's base column, table or board than the
+    /// cell clearance (`part`: the obstacle, [`crate::motion::joints::cell::Obstacle`]
+    /// as a number).
+    Collision,
 }
 
 impl IssueKind {
     /// Every kind, in catalogue order.
-    pub const ALL: [IssueKind; 15] = [
+    pub const ALL: [IssueKind; 19] = [
         IssueKind::Timing,
         IssueKind::NonFinite,
         IssueKind::NonUnitQuaternion,
@@ -57,7 +67,11 @@ impl IssueKind {
         IssueKind::TravelThroughBoard,
         IssueKind::TooDeep,
         IssueKind::SideTilt,
-        IssueKind::OutOfReach,
+        IssueKind::JointPosition,
+        IssueKind::JointSpeed,
+        IssueKind::JointAcceleration,
+        IssueKind::JointJerk,
+        IssueKind::Collision,
     ];
 
     /// The stable snake_case name (never changes meaning once released).
@@ -77,13 +91,28 @@ impl IssueKind {
             IssueKind::TravelThroughBoard => "travel_through_board",
             IssueKind::TooDeep => "too_deep",
             IssueKind::SideTilt => "side_tilt",
-            IssueKind::OutOfReach => "out_of_reach",
+            IssueKind::JointPosition => "joint_position",
+            IssueKind::JointSpeed => "joint_speed",
+            IssueKind::JointAcceleration => "joint_acceleration",
+            IssueKind::JointJerk => "joint_jerk",
+            IssueKind::Collision => "collision",
         }
     }
 
     /// True when a smaller value is worse (heights above the surface); otherwise larger is.
     pub(crate) fn lower_is_worse(self) -> bool {
-        self == IssueKind::TravelThroughBoard
+        matches!(self, IssueKind::TravelThroughBoard | IssueKind::Collision)
+    }
+
+    /// True for the kinds checked on the arm's joints.
+    pub fn is_joint(self) -> bool {
+        matches!(
+            self,
+            IssueKind::JointPosition
+                | IssueKind::JointSpeed
+                | IssueKind::JointAcceleration
+                | IssueKind::JointJerk
+        )
     }
 }
 
@@ -159,6 +188,10 @@ pub struct Issue {
     pub value: f64,
     /// The limit it was held against, same unit.
     pub limit: f64,
+    /// Which part of the arm, for the joint kinds (the joint, 0-based) and for
+    /// [`IssueKind::Collision`] (the obstacle and body, see
+    /// [`super::collision_of`]); 0 for the others.
+    pub part: usize,
 }
 
 impl Issue {
@@ -229,11 +262,32 @@ impl Issue {
                 deg(v),
                 deg(l)
             ),
-            IssueKind::OutOfReach => format!(
-                "the flange is {:.0} mm from the arm's shoulder at {t:.3} s, beyond its reach of {:.0} mm",
-                v * 1e3,
-                l * 1e3
+            IssueKind::JointPosition => format!(
+                "joint {} reaches {v:.3} rad at {t:.3} s, beyond its limit of {l:.3} rad",
+                self.part + 1
             ),
+            IssueKind::JointSpeed => format!(
+                "joint {} turns at {v:.2} rad/s at {t:.3} s, faster than its limit of {l:.2} rad/s",
+                self.part + 1
+            ),
+            IssueKind::JointAcceleration => format!(
+                "joint {} accelerates at {v:.2} rad/s² at {t:.3} s, beyond its limit of {l:.2} rad/s²",
+                self.part + 1
+            ),
+            IssueKind::JointJerk => format!(
+                "joint {}'s jerk is {v:.0} rad/s³ at {t:.3} s, beyond its limit of {l:.0} rad/s³",
+                self.part + 1
+            ),
+            IssueKind::Collision => {
+                let (obstacle, tool) = super::joints::collision_of(self.part);
+                format!(
+                    "{} comes within {} of {} at {t:.3} s, closer than {}",
+                    if tool { "the tool" } else { "the arm" },
+                    mm(v.max(0.0)),
+                    obstacle.name(),
+                    mm(l)
+                )
+            }
         };
         let over = if self.count > 1 {
             format!(" (over {} samples)", self.count)

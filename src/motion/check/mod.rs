@@ -5,19 +5,24 @@
 //! pose jumps between consecutive samples, Cartesian and angular speed and acceleration
 //! (finite differences) within the arm's limits, rest at both ends, travel never closer to
 //! the board than the clearance, cuts never deeper than the depth limit nor leaning the
-//! blade to one side beyond the side-tilt limit, and the flange within the arm's reach. Each
+//! blade to one side beyond the side-tilt limit. With the arm given ([`Checker::with_joints`],
+//! [`check_with_joints`]) the written joints are checked too ([`joints`]): position,
+//! velocity, acceleration and jerk limits, and clearance from the cell. Each
 //! [`Issue`] names its [`Location`] (the cut, or the travel between two cuts, that caused
 //! it) so the compile can report it at that cut's source span; runs of consecutive
 //! offending samples of one kind and place are merged into one issue with the worst value.
 //! See `docs/travel-and-checks.md` for every limit and its default.
 
 mod issue;
+mod joints;
+
+pub use joints::{collision_of, collision_part};
 
 pub use issue::{Issue, IssueKind, Location};
 
+use super::joints::RobotConfig;
 use super::{rotation_vector, Sample, SegmentKind, Trajectory};
-use crate::drawing::{Settings, Tool};
-use crate::robot::fr3;
+use crate::drawing::Settings;
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -54,13 +59,6 @@ pub struct Thresholds {
     pub max_step_angle: f64,
     /// Largest speed over the first and the last sample interval (m/s).
     pub rest_speed: f64,
-    /// The flange's origin in the TCP frame (m): where the arm holds the tool (from
-    /// [`Tool::f_t_ee`], the transform the output header names).
-    pub flange_in_tcp: Vector3<f64>,
-    /// The arm's shoulder (joint 2's axis) in the base frame (m).
-    pub shoulder: Vector3<f64>,
-    /// Largest distance from the shoulder to the flange (m).
-    pub max_reach: f64,
     /// Largest deviation of a quaternion's norm from 1.
     pub unit_tolerance: f64,
     /// Largest deviation of a sample time from `n * period` (s).
@@ -83,9 +81,6 @@ impl Thresholds {
             max_step: DEFAULT_MAX_STEP,
             max_step_angle: DEFAULT_MAX_STEP_ANGLE,
             rest_speed: DEFAULT_REST_SPEED,
-            flange_in_tcp: flange_in_tcp(&settings.tool),
-            shoulder: Vector3::new(0.0, 0.0, fr3::SHOULDER_Z),
-            max_reach: fr3::FLANGE_REACH,
             unit_tolerance: 1e-6,
             time_tolerance: 1e-6,
         }
@@ -100,6 +95,8 @@ struct Finding {
     t: f64,
     value: f64,
     limit: f64,
+    /// The joint or obstacle ([`Issue::part`]).
+    part: usize,
 }
 
 /// Collects findings into issues, merging runs of consecutive samples of one kind and place.
@@ -124,6 +121,7 @@ impl Collector {
                 if worse {
                     last.value = f.value;
                     last.t = f.t;
+                    last.part = f.part;
                 }
                 return;
             }
@@ -137,6 +135,7 @@ impl Collector {
             t: f.t,
             value: f.value,
             limit: f.limit,
+            part: f.part,
         });
     }
 }
@@ -188,13 +187,6 @@ fn unit(s: &Sample, th: &Thresholds) -> bool {
     (s.pose.orientation.quaternion().norm() - 1.0).abs() <= th.unit_tolerance
 }
 
-/// The flange's origin in the TCP frame: the translation of the inverse of the tool's
-/// flange-to-TCP transform [`Tool::f_t_ee`], so that a sample's flange is at
-/// `(tcp * f_t_ee⁻¹).translation = p + R * flange_in_tcp`.
-fn flange_in_tcp(tool: &Tool) -> Vector3<f64> {
-    tool.f_t_ee().inverse().translation.vector
-}
-
 /// The angle of the tool's x-axis (across the blade) out of the horizontal board plane
 /// (rad): how far the blade leans to one side.
 fn side_tilt(s: &Sample) -> f64 {
@@ -213,6 +205,15 @@ pub const BLOCK: usize = 65_536;
 /// Checks a trajectory and returns its issues, ordered by first sample and kind.
 pub fn check(traj: &Trajectory, th: &Thresholds) -> Vec<Issue> {
     let mut checker = Checker::new(th, traj.period);
+    for block in traj.samples.chunks(BLOCK) {
+        checker.feed(block);
+    }
+    checker.finish()
+}
+
+/// [`check`], and the written joints held to `robot`'s limits and cell.
+pub fn check_with_joints(traj: &Trajectory, th: &Thresholds, robot: &RobotConfig) -> Vec<Issue> {
+    let mut checker = Checker::new(th, traj.period).with_joints(robot);
     for block in traj.samples.chunks(BLOCK) {
         checker.feed(block);
     }
@@ -243,6 +244,7 @@ pub struct Checker<'a> {
     first: Option<(f64, Location)>,
     first_vel: Option<Rates>,
     collector: Collector,
+    joints: Option<joints::JointChecks<'a>>,
 }
 
 impl<'a> Checker<'a> {
@@ -258,7 +260,14 @@ impl<'a> Checker<'a> {
             first: None,
             first_vel: None,
             collector: Collector::default(),
+            joints: None,
         }
+    }
+
+    /// The same checker, also holding the samples' joints to `robot`'s limits and cell.
+    pub fn with_joints(mut self, robot: &'a RobotConfig) -> Self {
+        self.joints = Some(joints::JointChecks::new(robot));
+        self
     }
 
     /// Checks the next block of samples (the samples following those fed before).
@@ -283,6 +292,7 @@ impl<'a> Checker<'a> {
             t,
             value,
             limit,
+            part: 0,
         };
         // Per-sample checks; a sample is sound when it is finite with a unit quaternion.
         let sound: Vec<bool> = par_ranges(len, |r| {
@@ -310,11 +320,6 @@ impl<'a> Checker<'a> {
                 let norm = s.pose.orientation.quaternion().norm();
                 if !unit(s, th) {
                     out.push(finding(IssueKind::NonUnitQuaternion, n, t, norm, 1.0));
-                }
-                let flange = s.pose.position + s.pose.orientation * th.flange_in_tcp;
-                let reach = (flange - th.shoulder).norm();
-                if reach > th.max_reach {
-                    out.push(finding(IssueKind::OutOfReach, n, t, reach, th.max_reach));
                 }
                 let height = s.pose.position.z - th.surface_z;
                 if s.kind.is_cut_path() {
@@ -453,7 +458,16 @@ impl<'a> Checker<'a> {
             }
         };
         let pair_findings = pairs.iter().flat_map(|p| p.1.iter().copied());
-        for f in per_sample.into_iter().chain(pair_findings).chain(accels) {
+        let joint_findings = match &mut self.joints {
+            Some(j) => j.feed(block, base),
+            None => Vec::new(),
+        };
+        for f in per_sample
+            .into_iter()
+            .chain(pair_findings)
+            .chain(accels)
+            .chain(joint_findings)
+        {
             self.collector.add(f, loc_of(f.sample));
         }
         if base <= 1 && base + len > 1 {
@@ -489,6 +503,7 @@ impl<'a> Checker<'a> {
                                 t,
                                 value: v.norm(),
                                 limit: th.rest_speed,
+                                part: 0,
                             },
                             location,
                         );

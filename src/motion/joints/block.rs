@@ -14,6 +14,7 @@
 //! on the path the plan checked and do not depend on how the program is split into
 //! blocks.
 
+use super::moves::{JointMove, ToolBounds};
 use super::{extrapolate, RobotConfig};
 use crate::motion::Pose;
 use crate::robot::arm::Q;
@@ -31,9 +32,17 @@ pub const MIN_SINGULAR_VALUE: f64 = 0.02;
 /// A joint step between two coarse samples larger than this many times what the joint's
 /// velocity limit allows is a change of configuration, not motion.
 const JUMP_FACTOR: f64 = 1.5;
+/// A joint step smaller than this (rad) is motion however fast, not a change of
+/// configuration (one that fast is reported as a joint speed).
+const JUMP_MIN: f64 = 0.5;
 /// Fraction of a joint's velocity limit a block's coarse path may use: the output
 /// samples between coarse ones follow the same path, a little faster where it bends.
 pub const SPEED_FRACTION: f64 = 0.9;
+/// Fraction of a joint's acceleration limit a block's coarse path may use: second
+/// differences over the coarse step smooth out the peaks the output samples between
+/// them reach (measured: 10.9 rad/s² written where the coarse path kept 9), so the margin
+/// is wider than for speed. The written samples are checked against the full limit.
+pub const ACCEL_FRACTION: f64 = 0.85;
 
 /// The joint plan of one block.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -133,7 +142,7 @@ pub enum BlockFailure {
         speed: f64,
     },
     /// Following the block needs `joint` to accelerate at `accel` (rad/s²) at block time
-    /// `t`, above [`SPEED_FRACTION`] of its acceleration limit.
+    /// `t`, above [`ACCEL_FRACTION`] of its acceleration limit.
     JointAcceleration {
         /// Block time (s).
         t: f64,
@@ -141,6 +150,16 @@ pub enum BlockFailure {
         joint: usize,
         /// The acceleration (rad/s²).
         accel: f64,
+    },
+    /// Every posture that follows the block brings the arm or its tool within the
+    /// planner's clearance of the cell at block time `t`.
+    Collision {
+        /// Block time (s).
+        t: f64,
+        /// What it comes close to.
+        obstacle: super::cell::Obstacle,
+        /// How close (m; negative inside).
+        distance: f64,
     },
     /// The best posture passes within `sigma` of a singularity at block time `t`.
     Singular {
@@ -152,6 +171,19 @@ pub enum BlockFailure {
 }
 
 impl BlockFailure {
+    /// What failed, as a lowercase noun phrase.
+    pub fn what(&self) -> &'static str {
+        match self {
+            BlockFailure::Unreachable { .. } => "an unreachable tool pose",
+            BlockFailure::Reconfiguration { .. } => "a change of configuration",
+            BlockFailure::JointLimit { .. } => "a joint at the margin of its limit",
+            BlockFailure::JointSpeed { .. } => "a joint turning too fast",
+            BlockFailure::JointAcceleration { .. } => "a joint accelerating too hard",
+            BlockFailure::Singular { .. } => "a near-singular posture",
+            BlockFailure::Collision { .. } => "the arm or tool close to the cell",
+        }
+    }
+
     /// Block time of the failure (s).
     pub fn time(&self) -> f64 {
         match *self {
@@ -160,7 +192,8 @@ impl BlockFailure {
             | BlockFailure::JointLimit { t, .. }
             | BlockFailure::JointSpeed { t, .. }
             | BlockFailure::JointAcceleration { t, .. }
-            | BlockFailure::Singular { t, .. } => t,
+            | BlockFailure::Singular { t, .. }
+            | BlockFailure::Collision { t, .. } => t,
         }
     }
 }
@@ -333,6 +366,7 @@ pub fn plan_block(
     pose: &dyn Fn(f64) -> Pose,
     from: Option<&Q>,
     extra_seeds: &[Q],
+    bounds: ToolBounds,
 ) -> Result<Planned, BlockFailure> {
     let steps = (duration / COARSE_STEP).ceil().max(1.0) as usize;
     let times: Vec<f64> = (0..=steps)
@@ -377,7 +411,7 @@ pub fn plan_block(
         }
     }
     let cost = |p: &Planned| match from {
-        Some(f) => move_time(robot, f, &p.joints.start),
+        Some(f) => move_time(robot, f, &p.joints.start, bounds),
         None => -p.joints.margin,
     };
     // The usual seeds first; the wide ones only if none of those carries the block.
@@ -406,12 +440,12 @@ pub fn plan_block(
     fallback.ok_or(failure.unwrap_or(BlockFailure::Unreachable { t: 0.0 }))
 }
 
-/// The least time (s) a move from `a` to `b` takes at the joints' velocity limits.
-pub fn move_time(robot: &RobotConfig, a: &Q, b: &Q) -> f64 {
-    let l = robot.arm.limits();
-    (0..robot.dof())
-        .map(|i| (b[i] - a[i]).abs() / l.qd_max[i])
-        .fold(0.0, f64::max)
+/// How long (s) the joint move from `a` to `b` takes within the travel bounds: the
+/// joints' share of their limits and the tool's travel speed along the move's sweep (a
+/// start a few joint-radians away may swing the tool far, and the tool's speed, not the
+/// joints', then sets the time).
+pub fn move_time(robot: &RobotConfig, a: &Q, b: &Q, bounds: ToolBounds) -> f64 {
+    JointMove::new(robot, *a, *b, bounds, 0.0).0.duration
 }
 
 /// The plan with its smallest singular value, checked every few coarse samples of its
@@ -465,12 +499,12 @@ fn follow(
             .ok_or(BlockFailure::Unreachable { t })?;
         for i in 0..n {
             let step = (q[i] - prev[i]).abs();
-            if step > JUMP_FACTOR * limits.qd_max[i] * dt {
+            if step > (JUMP_FACTOR * limits.qd_max[i] * dt).max(JUMP_MIN) {
                 return Err(BlockFailure::Reconfiguration { t, joint: i, step });
             }
             if let Some(b) = path.len().checked_sub(2).map(|j| path[j]) {
                 let accel = (q[i] - 2.0 * prev[i] + b[i]).abs() / (dt * dt);
-                if accel > SPEED_FRACTION * limits.qdd_max[i] {
+                if accel > ACCEL_FRACTION * limits.qdd_max[i] {
                     return Err(BlockFailure::JointAcceleration { t, joint: i, accel });
                 }
             }
@@ -492,6 +526,13 @@ fn follow(
         }
         if m < margin {
             (margin, margin_joint) = (m, j);
+        }
+        if let Some((distance, obstacle, _)) = super::moves::cell_approach(robot, &q) {
+            return Err(BlockFailure::Collision {
+                t,
+                obstacle,
+                distance,
+            });
         }
         prev = q;
         path.push(q);

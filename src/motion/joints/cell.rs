@@ -21,6 +21,10 @@ pub const COLUMN_RADIUS: f64 = 0.13;
 pub const COLUMN_TOP: f64 = 0.40;
 /// Least distance of a checked body from a shape (m).
 pub const CLEARANCE: f64 = 0.02;
+/// Least distance the planner keeps on its coarse steps and joint-move probes (m): 2 mm
+/// more than the checks, for the samples between them (a cut moves the arm about 1 mm
+/// per coarse step; carving at 20° brings the flange to about 30 mm of the board).
+pub const PLAN_CLEARANCE: f64 = 0.022;
 
 /// What a body came too close to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -35,6 +39,19 @@ pub enum Obstacle {
 }
 
 impl Obstacle {
+    /// Every obstacle, by index ([`Obstacle::index`]).
+    pub const ALL: [Obstacle; 3] = [Obstacle::Column, Obstacle::Table, Obstacle::Board];
+
+    /// The obstacle's index in [`Obstacle::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The obstacle of an index ([`Obstacle::index`]; out of range: the board).
+    pub fn from_index(i: usize) -> Obstacle {
+        Obstacle::ALL[i.min(2)]
+    }
+
     /// A lowercase name for messages.
     pub fn name(self) -> &'static str {
         match self {
@@ -86,9 +103,21 @@ impl Cell {
     /// shapes; `None` when nothing comes within [`CLEARANCE`] (so only offenders cost more
     /// than the distance computation). Body indices count the links first, then the tool.
     pub fn approach(&self, links: &[[f64; 3]], tool: &[[f64; 3]]) -> Option<Approach> {
+        self.approach_within(links, tool, CLEARANCE)
+    }
+
+    /// [`Cell::approach`] with another least distance (m): the planner keeps
+    /// [`PLAN_CLEARANCE`] on its coarse steps so that the samples between them keep
+    /// [`CLEARANCE`].
+    pub fn approach_within(
+        &self,
+        links: &[[f64; 3]],
+        tool: &[[f64; 3]],
+        clearance: f64,
+    ) -> Option<Approach> {
         let mut worst: Option<Approach> = None;
         let mut note = |d: f64, o: Obstacle, i: usize| {
-            if d < CLEARANCE && worst.is_none_or(|w| d < w.0) {
+            if d < clearance && worst.is_none_or(|w| d < w.0) {
                 worst = Some((d, o, i));
             }
         };

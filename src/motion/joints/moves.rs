@@ -6,8 +6,10 @@
 //! The duration is the least one that keeps every joint within the travel fraction of
 //! its velocity, acceleration and jerk limits (peaks `1.875 Δ/T`, `5.7735 Δ/T²`, `60 Δ/T³`),
 //! and the tool within the travel speed and angular speed: the tool's path is sampled
-//! through the forward kinematics and its steepest stretch bounds the duration.
+//! through the forward kinematics and its steepest stretch bounds the duration. The same
+//! probes find the move's lowest tool height and whether it comes close to the cell.
 
+use super::cell::{Approach, PLAN_CLEARANCE};
 use super::RobotConfig;
 use crate::robot::arm::Q;
 use crate::robot::raw::rotation_error;
@@ -50,6 +52,33 @@ pub struct Sweep {
     pub max_dp: f64,
     /// Steepest tool turn per unit of progress (rad).
     pub max_dr: f64,
+    /// Whether the arm or the tool comes closer to the cell's shapes than
+    /// [`PLAN_CLEARANCE`] at a probe.
+    pub hits_cell: bool,
+}
+
+/// The tool's points the cell is checked against: its edge (the TCP) and the middle of
+/// its shaft, between the TCP and the flange (the last of the arm's link points).
+pub fn tool_points(links: &[[f64; 3]], tcp: [f64; 3]) -> [[f64; 3]; 2] {
+    let flange = links.last().copied().unwrap_or(tcp);
+    let shaft = std::array::from_fn(|i| 0.5 * (flange[i] + tcp[i]));
+    [tcp, shaft]
+}
+
+/// What posture `q` brings within the planner's clearance ([`PLAN_CLEARANCE`]) of the
+/// cell, if anything.
+pub fn cell_approach(robot: &RobotConfig, q: &Q) -> Option<Approach> {
+    let links = robot.arm.link_points(q);
+    let tcp = robot.tcp(q).p;
+    robot
+        .cell
+        .approach_within(&links, &tool_points(&links, tcp), PLAN_CLEARANCE)
+}
+
+/// Whether posture `q` brings the arm or its tool within the planner's clearance of the
+/// cell.
+pub fn hits_cell(robot: &RobotConfig, q: &Q) -> bool {
+    cell_approach(robot, q).is_some()
 }
 
 impl JointMove {
@@ -100,10 +129,13 @@ pub fn sweep(robot: &RobotConfig, qa: &Q, qb: &Q) -> Sweep {
         lowest_tcp: prev.p[2],
         max_dp: 0.0,
         max_dr: 0.0,
+        hits_cell: hits_cell(robot, qa),
     };
     let ds = 1.0 / PROBES as f64;
     for k in 1..=PROBES {
-        let cur = robot.tcp(&at(k as f64 * ds));
+        let q = at(k as f64 * ds);
+        let cur = robot.tcp(&q);
+        out.hits_cell |= hits_cell(robot, &q);
         let dp = ((0..3).map(|i| (cur.p[i] - prev.p[i]).powi(2)).sum::<f64>()).sqrt();
         let r = rotation_error(&cur.r, &prev.r);
         let dr = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();

@@ -4,9 +4,12 @@
 // Index loops read like the joint-by-joint limits they check.
 #![allow(clippy::needless_range_loop)]
 
+use super::block::BlockFailure;
+use super::cell::Obstacle;
 use super::{Cell, RobotConfig, DEFAULT_JOINT_MARGIN, DEFAULT_TRAVEL_FRACTION};
 use crate::motion::format::{Format, Meta, Program, ToolInfo};
-use crate::motion::{build_joints, CutPath, MotionConfig, Pose};
+use crate::motion::plan::JointFailure;
+use crate::motion::{build_joints, CutPath, MotionConfig, MotionError, Pose};
 use crate::robot::franka::{FR3, FR3_LIMITS};
 use crate::robot::raw::Raw;
 use crate::robot::GougeFixture;
@@ -168,13 +171,15 @@ fn follow_program(path: &str, tool: nalgebra::Isometry3<f64>) -> (usize, f64) {
     (lost, worst)
 }
 
-/// A measurement for the planner's next stage, kept as a test so that it stays true: with
-/// the gouge leaning forward of the flange (pitched +60° about the flange's x axis, no
-/// spin) the FR3 follows the whole rope program in one configuration within its joint
-/// speeds, while with the default mount (the demonstrations' fixture, −60° and a 45°
-/// spin) it cannot: its wrist passes close to joint 6 = π, where joints 5 and 7 line up.
+/// A measurement kept as a test so that it stays true: with the gouge leaning forward of
+/// the flange (pitched +60° about the flange's x axis, no spin) the FR3 follows the whole
+/// rope program in one configuration within its joint speeds, while with the default mount
+/// (the demonstrations' fixture, −60° and a 45° spin) a plain tracker cannot: its wrist
+/// passes close to joint 6 = π, where joints 5 and 7 line up. But the forward mount holds
+/// the arm itself against the table (the flange below the tool): the planner, which checks
+/// the cell, refuses it, and plans the default mount instead (the example tests).
 #[test]
-fn the_mount_decides_whether_the_fr3_follows_the_rope() {
+fn the_forward_mount_is_followed_but_puts_the_arm_in_the_table() {
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
     let root = env!("CARGO_MANIFEST_DIR");
     let rope = format!("{root}/examples/rope.carve");
@@ -189,8 +194,6 @@ fn the_mount_decides_whether_the_fr3_follows_the_rope() {
     let (lost, worst) = follow_program(&rope, GougeFixture::default().f_t_ee());
     assert!(lost > 0 || worst > 1.0, "{lost} lost, {worst:.2} x");
 
-    // With that mount the joint planner carries the whole rope: blocks, joint moves, the
-    // return home; every sample's joints reproduce its pose and no joint is too fast.
     let ev = crate::eval::evaluate_path(std::path::Path::new(&rope));
     let drawing = ev.drawing.expect("evaluates");
     let opts = crate::compile::program::CompileOptions {
@@ -199,14 +202,26 @@ fn the_mount_decides_whether_the_fr3_follows_the_rope() {
     };
     let compiled = crate::compile::program::compile(&drawing, &opts)
         .0
-        .expect("compiles");
+        .expect("compiles with the default mount");
     let paths: Vec<CutPath> = compiled.cuts.iter().map(|c| c.path.clone()).collect();
     let mut cfg = MotionConfig::from_settings(&drawing.settings, 0.01);
     cfg.robot.tool = Raw::from_iso(&forward);
-    let traj = build_joints(&paths, &cfg).expect("the FR3 carries the rope");
-    let worst = fk_matches_and_worst_speed(&traj, &forward);
-    assert!(worst <= 1.0, "joint speed {worst:.2} x the limit");
-    assert_no_issues(&traj, &drawing);
+    let Err(MotionError::Joints(failures)) = build_joints(&paths, &cfg) else {
+        panic!("the planner accepts a mount that puts the arm in the table");
+    };
+    let table = failures.iter().any(|f| {
+        matches!(
+            f,
+            JointFailure::Cut {
+                failure: BlockFailure::Collision {
+                    obstacle: Obstacle::Table,
+                    ..
+                },
+                ..
+            }
+        )
+    });
+    assert!(table, "{failures:?}");
 }
 
 /// Asserts that every sample's joints reproduce its pose (FK(q) · tool within 0.01 mm
