@@ -16,6 +16,7 @@ use crate::compile::explain::is_out_of_distribution;
 use crate::compile::program::{adapt_all, compile, CompileOptions, DEFAULT_PERIOD};
 use crate::diag::Diagnostic;
 use crate::drawing::Drawing;
+use crate::motion::plan::JointFailure;
 use crate::motion::{self, MotionConfig, Thresholds, Trajectory};
 use crate::preview::{render_svg, Preview};
 use crate::skills::SkillModel;
@@ -65,6 +66,32 @@ fn salvage(drawing: &Drawing, model: &SkillModel) -> Salvage {
     let paths: Vec<_> = cuts.iter().map(|c| c.path.clone()).collect();
     let trajectory = match motion::build_joints(&paths, &config) {
         Ok(t) => t,
+        Err(motion::MotionError::Joints(failures)) => {
+            // The cuts the arm cannot carry are marked with what stops them.
+            let mut home = None;
+            for f in &failures {
+                match f {
+                    JointFailure::Cut { cut, failure, .. } => problems
+                        .entry(*cut)
+                        .or_default()
+                        .push(failure.name().to_string()),
+                    JointFailure::Home { .. } => home = Some(f.describe()),
+                }
+            }
+            let note = home.unwrap_or_else(|| {
+                format!(
+                    "the arm cannot carry {} cut{}: no travel shown",
+                    problems.len(),
+                    if problems.len() == 1 { "" } else { "s" }
+                )
+            });
+            return Salvage {
+                cuts,
+                trajectory: None,
+                problems,
+                note: Some(note),
+            };
+        }
         Err(e) => {
             return Salvage {
                 cuts,

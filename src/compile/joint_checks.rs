@@ -148,7 +148,7 @@ fn diagnostic(f: &JointFailure, drawing: &Drawing, robot: &RobotConfig) -> Diagn
                          {MIN_SINGULAR_VALUE:.3})"
                     ),
                     format!(
-                        "a stretched arm or an aligned wrist: {PLACE_HELP}, or change `tool_tilt`"
+                        "a stretched arm or an aligned wrist: change `tool_tilt`, or {PLACE_HELP}"
                     ),
                 ),
                 BlockFailure::Collision {

@@ -95,7 +95,10 @@ impl JointFailure {
             JointFailure::Cut {
                 cut, t, failure, ..
             } => {
-                format!("{} {t:.2} s into cut {cut}", failure.what())
+                format!(
+                    "{} {t:.2} s into cut {cut}",
+                    failure.name().replace('_', " ")
+                )
             }
             JointFailure::Home { joint: Some(j) } => format!(
                 "the start posture has joint {} within the margin of its limit",

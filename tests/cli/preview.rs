@@ -104,6 +104,25 @@ fn failing_cuts_are_previewed_and_marked() {
 }
 
 #[test]
+fn cuts_the_arm_cannot_carry_are_marked_with_what_stops_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("petal.svg");
+    let (code, err) = preview("tests/compile_ui/check_joint_limit.carve", &out);
+    assert_eq!(code, 1, "the program has errors: {err}");
+    assert!(err.contains("E0741") && err.contains("E0745"), "{err}");
+    let text = std::fs::read_to_string(&out).expect("the preview is still written");
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let labels: Vec<String> = with_class(&doc, "cut-number")
+        .iter()
+        .map(|n| n.text().unwrap().to_string())
+        .collect();
+    assert_eq!(labels, ["0: joint_position", "1: singular"]);
+    // No plan, so no travel.
+    assert!(with_class(&doc, "travel").is_empty());
+    assert!(text.contains("the arm cannot carry 2 cuts: no travel shown"));
+}
+
+#[test]
 fn a_cut_that_does_not_adapt_is_marked() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("unknown.carve");

@@ -171,16 +171,18 @@ pub enum BlockFailure {
 }
 
 impl BlockFailure {
-    /// What failed, as a lowercase noun phrase.
-    pub fn what(&self) -> &'static str {
+    /// A stable snake_case name of the kind of failure (the preview's labels and the
+    /// motion error's text; the joint kinds share the names of the written-sample checks,
+    /// `joint_speed`, …).
+    pub fn name(&self) -> &'static str {
         match self {
-            BlockFailure::Unreachable { .. } => "an unreachable tool pose",
-            BlockFailure::Reconfiguration { .. } => "a change of configuration",
-            BlockFailure::JointLimit { .. } => "a joint at the margin of its limit",
-            BlockFailure::JointSpeed { .. } => "a joint turning too fast",
-            BlockFailure::JointAcceleration { .. } => "a joint accelerating too hard",
-            BlockFailure::Singular { .. } => "a near-singular posture",
-            BlockFailure::Collision { .. } => "the arm or tool close to the cell",
+            BlockFailure::Unreachable { .. } => "unreachable",
+            BlockFailure::Reconfiguration { .. } => "reconfiguration",
+            BlockFailure::JointLimit { .. } => "joint_position",
+            BlockFailure::JointSpeed { .. } => "joint_speed",
+            BlockFailure::JointAcceleration { .. } => "joint_acceleration",
+            BlockFailure::Singular { .. } => "singular",
+            BlockFailure::Collision { .. } => "collision",
         }
     }
 
