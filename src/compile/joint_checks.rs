@@ -11,7 +11,7 @@ use super::program::chain_notes;
 use crate::diag::{codes, Code, Diagnostic};
 use crate::drawing::Drawing;
 use crate::motion::joints::block::{
-    BlockFailure, ACCEL_FRACTION, MIN_SINGULAR_VALUE, SPEED_FRACTION,
+    BlockFailure, ACCEL_FRACTION, JERK_FRACTION, MIN_SINGULAR_VALUE, SPEED_FRACTION,
 };
 use crate::motion::joints::cell::PLAN_CLEARANCE;
 use crate::motion::joints::RobotConfig;
@@ -42,6 +42,7 @@ pub fn code(f: &BlockFailure) -> Code {
         BlockFailure::Reconfiguration { .. } => codes::JOINT_RECONFIGURATION,
         BlockFailure::JointSpeed { .. } => codes::JOINT_SPEED_LIMIT,
         BlockFailure::JointAcceleration { .. } => codes::JOINT_ACCELERATION_LIMIT,
+        BlockFailure::JointJerk { .. } => codes::JOINT_JERK_LIMIT,
         BlockFailure::Singular { .. } => codes::NEAR_SINGULARITY,
         BlockFailure::Collision { .. } => codes::CELL_COLLISION,
     }
@@ -138,6 +139,18 @@ fn diagnostic(f: &JointFailure, drawing: &Drawing, robot: &RobotConfig) -> Diagn
                         "{accel:.1} rad/s² {at}, above {:.0}% of its limit of {:.1} rad/s²",
                         ACCEL_FRACTION * 100.0,
                         limits.qdd_max[joint]
+                    ),
+                    format!("slow the cut with a lower `speed=`, or {PLACE_HELP}"),
+                ),
+                BlockFailure::JointJerk { joint, jerk, .. } => (
+                    format!(
+                        "following this cut needs joint {} to change its acceleration faster than the {arm} allows",
+                        joint + 1
+                    ),
+                    format!(
+                        "{jerk:.0} rad/s³ {at}, above {:.0}% of its limit of {:.0} rad/s³",
+                        JERK_FRACTION * 100.0,
+                        limits.qddd_max[joint]
                     ),
                     format!("slow the cut with a lower `speed=`, or {PLACE_HELP}"),
                 ),

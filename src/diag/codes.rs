@@ -127,7 +127,7 @@ codes! {
     JOINT_ACCELERATION_LIMIT = "E0744", "a joint that would have to accelerate harder than the arm allows";
     NEAR_SINGULARITY = "E0745", "a cut that takes the arm too close to a singular posture";
     HOME_UNREACHABLE = "E0746", "a home pose or start posture the arm cannot take within its joint limits";
-    JOINT_JERK_LIMIT = "E0747", "a written joint whose jerk is beyond the arm's limit";
+    JOINT_JERK_LIMIT = "E0747", "a joint whose jerk is beyond the arm's limit, planned or written";
     CELL_COLLISION = "E0748", "the arm or its tool closer to its base column, the table or the board than 20 mm";
     // Internal guards: not reachable from a valid program (carvec builds the path so).
     NOT_AT_REST = "E0730", "the program not starting or ending at rest (internal guard)";

@@ -44,6 +44,7 @@ pub fn plan<'a>(
         pos: End::rest(home_pos),
         q: q_home,
         w: Vector3::zeros(),
+        alpha: Vector3::zeros(),
     };
     let mut pieces: Vec<Piece> = Vec::new();
     let mut t = 0.0;
@@ -142,8 +143,16 @@ fn chain<'a>(
     let zero = End::rest(Vector3::zeros());
     let pos_b = config.pos_bounds();
     let rot_b = config.rot_bounds();
-    let w_from = End { v: from.w, ..zero };
-    let w_to = End { v: to.w, ..zero };
+    let w_from = End {
+        v: from.w,
+        a: from.alpha,
+        ..zero
+    };
+    let w_to = End {
+        v: to.w,
+        a: to.alpha,
+        ..zero
+    };
     let (lift_a, lift_b, lift_p) = fit(&from.pos, &End::rest(a), pos_b, min);
     let (_, _, lift_r) = fit(&w_from, &zero, rot_b, min);
     let angle = rotation_angle(&from.q, &to.q);
@@ -152,9 +161,13 @@ fn chain<'a>(
     let (down_a, down_b, down_p) = fit(&End::rest(b), &to.pos, pos_b, min);
     let (_, _, down_r) = fit(&zero, &w_to, rot_b, min);
     let (lift_t, down_t) = (lift_p.max(lift_r), down_p.max(down_r));
-    let lift_still = is_still(&from.pos, &End::rest(a)) && from.w == Vector3::zeros();
+    let lift_still = is_still(&from.pos, &End::rest(a))
+        && from.w == Vector3::zeros()
+        && from.alpha == Vector3::zeros();
     let move_still = (b - a).norm() < 1e-12 && angle < 1e-12;
-    let down_still = is_still(&End::rest(b), &to.pos) && to.w == Vector3::zeros();
+    let down_still = is_still(&End::rest(b), &to.pos)
+        && to.w == Vector3::zeros()
+        && to.alpha == Vector3::zeros();
     let mut spans = Vec::with_capacity(3);
     if !lift_still {
         spans.push(0);

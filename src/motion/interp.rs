@@ -1,14 +1,15 @@
 //! Interpolation of a cut's own path between its samples.
 //!
-//! Position: piecewise cubic Hermite, with each sample's tangent the derivative of the
-//! parabola through it and its neighbours (one-sided at the ends), so the path passes
-//! through every sample and its velocity is continuous.
+//! Position: piecewise cubic Hermite with the tangents of a clamped cubic spline, so the
+//! path passes through every sample and its velocity and acceleration are continuous (its
+//! jerk, piecewise constant, is what the arm's joints are held to); the end tangents are
+//! the slopes of the cubics through the first and last four samples.
 //!
 //! Orientation: the same Hermite interpolation in one chart of the rotation group. Every
 //! sample's orientation is written as `q_ref Exp(r_i)` with `q_ref` the middle sample and
 //! `r_i` a rotation vector (axis times angle); the `r_i` are interpolated like positions
 //! and mapped back, so the orientation passes through every sample and its angular
-//! velocity is continuous (SLERP between samples would hold it constant per interval and
+//! velocity and acceleration are continuous (SLERP between samples would hold it constant per interval and
 //! jump at every sample: an angular acceleration spike the arm would feel). A path that
 //! turns further than [`CHART_LIMIT`] from its middle sample, where the chart bends
 //! badly, falls back to SLERP. The derivatives at the two ends are what travel moves
@@ -183,14 +184,48 @@ impl<'a> CutInterp<'a> {
 
     /// Second derivative of the Hermite interval `k` at its start (`at_end = false`) or end.
     fn accel(&self, k: usize, at_end: bool) -> Vector3<f64> {
+        let p: [Vector3<f64>; 2] = [self.path.poses[k].position, self.path.poses[k + 1].position];
+        self.second_derivative(&p, [&self.tangents[k], &self.tangents[k + 1]], k, at_end)
+    }
+
+    /// Second derivative at the start (`at_end = false`) or end of interval `k` of the
+    /// Hermite cubic between values `p` with tangents `m`.
+    fn second_derivative(
+        &self,
+        p: &[Vector3<f64>; 2],
+        m: [&Vector3<f64>; 2],
+        k: usize,
+        at_end: bool,
+    ) -> Vector3<f64> {
         let h = self.path.times[k + 1] - self.path.times[k];
-        let (p0, p1) = (self.path.poses[k].position, self.path.poses[k + 1].position);
-        let (m0, m1) = (self.tangents[k], self.tangents[k + 1]);
+        let ([p0, p1], [m0, m1]) = (p, m);
         if at_end {
             (p0 * 6.0 + m0 * (2.0 * h) - p1 * 6.0 + m1 * (4.0 * h)) / (h * h)
         } else {
             (p0 * -6.0 - m0 * (4.0 * h) + p1 * 6.0 - m1 * (2.0 * h)) / (h * h)
         }
+    }
+
+    /// Body-frame angular acceleration at the start (`at_end = false`) or end of the path
+    /// (rad/s², on the path's own clock): `J_r(r) r'' + (d/dt J_r(r)) r'` in the chart,
+    /// the second term by a central difference along `r'`; zero under SLERP (constant
+    /// rate per interval).
+    fn body_accel(&self, at_end: bool) -> Vector3<f64> {
+        let Some(c) = &self.chart else {
+            return Vector3::zeros();
+        };
+        let n = c.values.len();
+        let (i, k) = if at_end { (n - 1, n - 2) } else { (0, 0) };
+        let (r, dr) = (c.values[i], c.tangents[i]);
+        let ddr = self.second_derivative(
+            &[c.values[k], c.values[k + 1]],
+            [&c.tangents[k], &c.tangents[k + 1]],
+            k,
+            at_end,
+        );
+        let e = 1e-6;
+        let dj = (right_jacobian(&(r + dr * e)) - right_jacobian(&(r - dr * e))) / (2.0 * e);
+        right_jacobian(&r) * ddr + dj * dr
     }
 
     /// Body-frame angular velocity at sample `i`, the first (`k = i`) or last (`k = i -
@@ -239,6 +274,16 @@ impl<'a> CutInterp<'a> {
         )
     }
 
+    /// Body angular acceleration at the start (rad/s²).
+    pub fn start_angular_accel(&self) -> Vector3<f64> {
+        self.body_accel(false) / (self.scale * self.scale)
+    }
+
+    /// Body angular acceleration at the end (rad/s²).
+    pub fn end_angular_accel(&self) -> Vector3<f64> {
+        self.body_accel(true) / (self.scale * self.scale)
+    }
+
     /// Orientation and body angular velocity at the end.
     pub fn end_rotation(&self) -> (UnitQuaternion<f64>, Vector3<f64>) {
         let n = self.path.poses.len();
@@ -280,20 +325,60 @@ impl HermiteWeights {
     }
 }
 
-/// Tangents of the Hermite interpolant through timed values: the slope of the parabola
-/// through each value and its neighbours (one-sided at the ends; a line for two values).
+/// Tangents of the Hermite interpolant through timed values that make it a clamped cubic
+/// spline: continuous in acceleration at every inner sample, so that its jerk is
+/// piecewise constant and bounded by the path's own (a tangent per sample taken locally,
+/// say from the parabola through its neighbours, leaves the acceleration stepping at every
+/// sample: for the arm a jerk spike each time, three times the path's own on a 30 ms
+/// grid). The two end tangents are the slopes of the cubics through the first and the last
+/// four values (a parabola for three, a line for two); the inner ones solve the tridiagonal system
+/// of the continuity conditions (Thomas algorithm; the system is diagonally dominant).
 fn hermite_tangents(t: &[f64], p: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
     let n = p.len();
     if n == 2 {
         let m = (p[1] - p[0]) / (t[1] - t[0]);
         return vec![m, m];
     }
-    (0..n)
-        .map(|k| {
-            let c = k.clamp(1, n - 2);
-            parabola_slope(t[c - 1], t[c], t[c + 1], &p[c - 1], &p[c], &p[c + 1], t[k])
-        })
-        .collect()
+    // The first (last) four values, or three.
+    let w = n.min(4);
+    let end_slope = |k: usize| {
+        let r = if k == 0 { 0..w } else { n - w..n };
+        lagrange_slope(&t[r.clone()], &p[r], t[k])
+    };
+    let mut m = vec![Vector3::zeros(); n];
+    m[0] = end_slope(0);
+    m[n - 1] = end_slope(n - 1);
+    // Row i (1..n-1): h[i] m[i-1] + 2 (h[i-1] + h[i]) m[i] + h[i-1] m[i+1]
+    //   = 3 (h[i] d[i-1] + h[i-1] d[i]), with h[i] = t[i+1] - t[i] and d[i] the slope of
+    // interval i. Forward sweep: `upper[i]` and `rhs[i]` of the reduced rows.
+    let h = |i: usize| t[i + 1] - t[i];
+    let d = |i: usize| (p[i + 1] - p[i]) / h(i);
+    let mut upper = vec![0.0; n];
+    let mut rhs = vec![Vector3::zeros(); n];
+    for i in 1..n - 1 {
+        let (a, c) = (h(i), h(i - 1));
+        let mut b = 2.0 * (h(i - 1) + h(i));
+        let mut r = (d(i - 1) * h(i) + d(i) * h(i - 1)) * 3.0;
+        if i == 1 {
+            r -= m[0] * a;
+        } else {
+            b -= a * upper[i - 1];
+            r -= rhs[i - 1] * a;
+        }
+        if i == n - 2 {
+            r -= m[n - 1] * c;
+        }
+        upper[i] = c / b;
+        rhs[i] = r / b;
+    }
+    for i in (1..n - 1).rev() {
+        m[i] = if i == n - 2 {
+            rhs[i]
+        } else {
+            rhs[i] - m[i + 1] * upper[i]
+        };
+    }
+    m
 }
 
 /// The right Jacobian of the rotation group at rotation vector `r`: the body angular
@@ -313,21 +398,28 @@ fn right_jacobian(r: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::identity() - k * a + k * k * b
 }
 
-/// Slope at `t` of the parabola through three timed points.
-fn parabola_slope(
-    t0: f64,
-    t1: f64,
-    t2: f64,
-    p0: &Vector3<f64>,
-    p1: &Vector3<f64>,
-    p2: &Vector3<f64>,
-    t: f64,
-) -> Vector3<f64> {
-    // Derivative of the Lagrange interpolant.
-    let l0 = (2.0 * t - t1 - t2) / ((t0 - t1) * (t0 - t2));
-    let l1 = (2.0 * t - t0 - t2) / ((t1 - t0) * (t1 - t2));
-    let l2 = (2.0 * t - t0 - t1) / ((t2 - t0) * (t2 - t1));
-    p0 * l0 + p1 * l1 + p2 * l2
+/// Slope at `t` of the polynomial through the timed points (the derivative of their
+/// Lagrange interpolant).
+fn lagrange_slope(t: &[f64], p: &[Vector3<f64>], at: f64) -> Vector3<f64> {
+    let mut slope = Vector3::zeros();
+    for (j, pj) in p.iter().enumerate() {
+        let denom: f64 = (0..t.len())
+            .filter(|&m| m != j)
+            .map(|m| t[j] - t[m])
+            .product();
+        // d/dt of prod_{m != j} (t - t_m): sum over the factor left out.
+        let numer: f64 = (0..t.len())
+            .filter(|&l| l != j)
+            .map(|l| {
+                (0..t.len())
+                    .filter(|&m| m != j && m != l)
+                    .map(|m| at - t[m])
+                    .product::<f64>()
+            })
+            .sum();
+        slope += pj * (numer / denom);
+    }
+    slope
 }
 
 #[cfg(test)]
@@ -363,6 +455,41 @@ mod tests {
         // Orientation turns at 1 rad/s about y.
         let (_, w) = c.end_rotation();
         assert!((w - Vector3::new(0.0, 1.0, 0.0)).norm() < 1e-9);
+    }
+
+    /// Second derivative of the position by central differences.
+    fn position_accel(c: &CutInterp, t: f64) -> Vector3<f64> {
+        let h = 1e-5;
+        (c.position(t + h) - c.position(t) * 2.0 + c.position(t - h)) / (h * h)
+    }
+
+    #[test]
+    fn acceleration_is_continuous_and_jerk_bounded_by_the_paths() {
+        // An uneven grid through a smooth path whose jerk is at most 8 (per axis).
+        let times: Vec<f64> = (0..40)
+            .map(|i| 0.03 * f64::from(i) + 0.004 * f64::from(i % 3))
+            .collect();
+        let f = |t: f64| Vector3::new((2.0 * t).sin(), t * t * t / 3.0, (t * 2.0).cos() - t);
+        let p = path(f, &times);
+        let c = CutInterp::new(&p);
+        for &t in &times[1..times.len() - 1] {
+            let (l, r) = (position_accel(&c, t - 1e-3), position_accel(&c, t + 1e-3));
+            // Continuous: what changes over 2 ms is the jerk's share, not a step.
+            assert!((l - r).norm() < 0.05, "step {} at {t}", (l - r).norm());
+        }
+        // The jerk of the written samples, at 10 ms, stays near the path's own.
+        let dt = 0.01;
+        let end = times[times.len() - 1];
+        let mut worst: f64 = 0.0;
+        let mut t = 3.0 * dt;
+        while t <= end {
+            let j = (c.position(t) - c.position(t - dt) * 3.0 + c.position(t - 2.0 * dt) * 3.0
+                - c.position(t - 3.0 * dt))
+                / dt.powi(3);
+            worst = worst.max(j.amax());
+            t += dt;
+        }
+        assert!(worst < 8.0 * 1.3, "jerk {worst}");
     }
 
     /// A path through `pose(t)` at `times`, all of it the cutting segment.
@@ -417,6 +544,14 @@ mod tests {
             rate(&c, 1e-5)
         );
         assert!((w1 - rate(&c, 0.5 - 1e-5)).norm() < 1e-3);
+        // And so are the angular accelerations (by differences of the rate).
+        let h = 1e-3;
+        let a0 = (rate(&c, 1e-5 + h) - rate(&c, 1e-5)) / h;
+        let a1 = (rate(&c, 0.5 - 1e-5) - rate(&c, 0.5 - 1e-5 - h)) / h;
+        let (e0, e1) = (c.start_angular_accel(), c.end_angular_accel());
+        assert!((e0 - a0).norm() < 0.05 * (1.0 + a0.norm()), "{e0} vs {a0}");
+        assert!((e1 - a1).norm() < 0.05 * (1.0 + a1.norm()), "{e1} vs {a1}");
+        assert!(e0.norm() > 0.1 && e1.norm() > 0.1);
     }
 
     #[test]

@@ -9,8 +9,9 @@
 //! height: the safe height above the surface, or higher when the cut starts or ends above
 //! it (so a lift never moves down). Each span is a quintic ([`super::quintic`]); during
 //! it the orientation is held, plus a blend `q ⊗ exp(r(t))` with `r` a quintic in
-//! rotation vectors that carries the cut's end angular velocity smoothly to zero.
-//! Nothing jumps at a join: position, velocity and acceleration (and angular velocity)
+//! rotation vectors that carries the cut's end angular velocity and acceleration smoothly
+//! to zero (at `r = 0` the body rate is `r'` and its derivative `r''`). Nothing jumps at a
+//! join: position, velocity and acceleration, angular velocity and angular acceleration
 //! are continuous. Each span gets the least duration (10% grid) that keeps within the
 //! travel speed and acceleration (and the travel angular speed and acceleration).
 //!
@@ -154,6 +155,8 @@ pub(super) struct State {
     pub q: UnitQuaternion<f64>,
     /// Body-frame angular velocity (rad/s).
     pub w: Vector3<f64>,
+    /// Body-frame angular acceleration (rad/s²).
+    pub alpha: Vector3<f64>,
 }
 
 /// Where a lift from a cut's end (`sign = 1`) comes to rest, or a descent onto a cut's
@@ -172,12 +175,18 @@ pub(super) fn start_state(c: &CutInterp) -> State {
         pos: c.start(),
         q,
         w,
+        alpha: c.start_angular_accel(),
     }
 }
 
 pub(super) fn end_state(c: &CutInterp) -> State {
     let (q, w) = c.end_rotation();
-    State { pos: c.end(), q, w }
+    State {
+        pos: c.end(),
+        q,
+        w,
+        alpha: c.end_angular_accel(),
+    }
 }
 
 /// The span from `a` to `b`; if a control point lies below `floor` (so the curve might),

@@ -102,6 +102,17 @@ impl<T: ClosedForm> Arm for T {
         let sols = self.solutions(&flange_target(target, tool), near);
         nearest(&sols, 6, &self.table().limits, near)
     }
+
+    /// The index, among the closed-form solutions of its own flange pose, of the one `q`
+    /// is (joint by joint up to whole turns).
+    fn configuration(&self, q: &Q) -> Option<usize> {
+        let sols = self.solutions(&self.forward(q), q);
+        let wrapped = |d: f64| {
+            (d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+        };
+        sols.iter()
+            .position(|s| (0..6).all(|i| wrapped(s[i] - q[i]).abs() < 1e-6))
+    }
 }
 
 /// The inverse of a rigid transform.

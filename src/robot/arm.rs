@@ -80,6 +80,14 @@ pub trait Arm: Send + Sync {
     fn alternatives(&self, _q: &Q) -> Vec<Q> {
         Vec::new()
     }
+    /// Which of the arm's configurations (branches of its closed-form inverse: shoulder,
+    /// elbow, wrist) posture `q` is in, as an index; `None` for an arm without discrete
+    /// configurations (the FR3, whose redundancy joins them). Moving between two
+    /// configurations swings the arm through space; the planner prefers slowing a cut to
+    /// that.
+    fn configuration(&self, _q: &Q) -> Option<usize> {
+        None
+    }
     /// More starting points for a fresh solve, spread over the whole joint space, for the
     /// poses [`seeds`](Arm::seeds) finds no posture for (a redundant arm's postures far
     /// from its ready posture). Arms whose seeds are every solution return none.

@@ -106,20 +106,32 @@ fn failing_cuts_are_previewed_and_marked() {
 #[test]
 fn cuts_the_arm_cannot_carry_are_marked_with_what_stops_them() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("petal.svg");
-    let (code, err) = preview("tests/compile_ui/check_joint_limit.carve", &out);
-    assert_eq!(code, 1, "the program has errors: {err}");
-    assert!(err.contains("E0741") && err.contains("E0745"), "{err}");
-    let text = std::fs::read_to_string(&out).expect("the preview is still written");
-    let doc = roxmltree::Document::parse(&text).unwrap();
-    let labels: Vec<String> = with_class(&doc, "cut-number")
-        .iter()
-        .map(|n| n.text().unwrap().to_string())
-        .collect();
-    assert_eq!(labels, ["0: joint_position", "1: singular"]);
-    // No plan, so no travel.
-    assert!(with_class(&doc, "travel").is_empty());
-    assert!(text.contains("the arm cannot carry 2 cuts: no travel shown"));
+    // The preview of a failing fixture (written all the same), its errors and cut labels.
+    let failing = |fixture: &str| -> (String, String, Vec<String>) {
+        let out = dir.path().join("failing.svg");
+        let (code, err) = preview(fixture, &out);
+        assert_eq!(code, 1, "the program has errors: {err}");
+        let text = std::fs::read_to_string(&out).expect("the preview is still written");
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        let labels = with_class(&doc, "cut-number")
+            .iter()
+            .map(|n| n.text().unwrap().to_string())
+            .collect();
+        assert!(
+            with_class(&doc, "travel").is_empty(),
+            "no plan, so no travel"
+        );
+        (err, text, labels)
+    };
+    let (err, text, labels) = failing("tests/compile_ui/check_joint_limit.carve");
+    assert!(err.contains("E0741") && !err.contains("E0745"), "{err}");
+    // The second cut is carried: numbered without a reason.
+    assert_eq!(labels, ["0: joint_position", "1"]);
+    assert!(text.contains("the arm cannot carry 1 cut: no travel shown"));
+    // A singular posture is marked as such.
+    let (err, _, labels) = failing("tests/compile_ui/check_singular.carve");
+    assert!(err.contains("E0745"), "{err}");
+    assert_eq!(labels, ["0: singular"]);
 }
 
 #[test]

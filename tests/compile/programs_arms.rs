@@ -1,58 +1,55 @@
 //! Robot programs of arms other than the FR3: KUKA's Status and Turn on KRL's `PTP`, and
 //! URScript's `servoj` streaming of the UR5e's joints.
 //!
-//! The UR5e and KR 6 R900 plans of `examples/rope.carve` fail the written-joint checks
-//! (joint jerk beyond the arms' assumed limits, `E0747`), so these tests put rope's
-//! compiled poses on the arm by its own inverse kinematics, sample by sample, each
-//! posture the solution nearest the one before (from the one nearest the arm's ready
-//! posture): joints the arm reaches the poses with, as the planner's would be.
+//! Both compile an example planned on the arm, end to end: `examples/rope_kr6.carve`
+//! and `examples/rope_ur5e.carve` (rope on the KR 6 R900 and on the UR5e), so the joints
+//! are the planner's, checked against the arm's limits like every compiled program's.
 
+use crate::evaluated::drawing;
 use crate::programs::{options, rope};
+use carvec::compile::program::{compile, CompileOptions, Compiled, DEFAULT_PERIOD};
 use carvec::dialect::{Dialect, Options, UrMotion};
+use carvec::eval::evaluate_path;
 use carvec::motion::format::Program;
-use carvec::motion::joints::block::raw_pose;
-use carvec::motion::{ArmInfo, Trajectory};
-use carvec::robot::arm::Q;
-use carvec::robot::arm_by_name;
+use std::path::Path;
+use std::sync::OnceLock;
 
-/// Rope's trajectory with its joints on the arm `name` (see the module header).
-pub(crate) fn on_arm(name: &str) -> Trajectory {
-    let arm = arm_by_name(name).expect("a known arm");
-    let (c, _) = rope();
-    let mut traj = c.trajectory.clone();
-    let tool = raw_pose(&c.meta.tool.flange_to_tcp);
-    let ready = arm.ready();
-    let dist = |a: &Q, b: &Q| -> f64 { a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum() };
-    let mut near: Option<Q> = None;
-    for s in &mut traj.samples {
-        let target = raw_pose(&s.pose);
-        let q = match near {
-            None => arm
-                .seeds(&target, &tool)
-                .into_iter()
-                .min_by(|a, b| dist(a, &ready).total_cmp(&dist(b, &ready)))
-                .expect("rope's start is within the arm's reach"),
-            Some(n) => arm
-                .solve_near(&target, &tool, &n, &n)
-                .unwrap_or_else(|| panic!("{name} reaches rope's pose at {} s", s.t)),
+/// `examples/{name}.carve` compiled (once per test binary and example).
+fn example(name: &'static str) -> &'static Compiled {
+    static KR6: OnceLock<Compiled> = OnceLock::new();
+    static UR5E: OnceLock<Compiled> = OnceLock::new();
+    let cell = match name {
+        "rope_kr6" => &KR6,
+        "rope_ur5e" => &UR5E,
+        _ => panic!("no such arm example {name}"),
+    };
+    cell.get_or_init(|| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("examples/{name}.carve"));
+        let d = drawing(name, evaluate_path(&path));
+        let opts = CompileOptions {
+            period: DEFAULT_PERIOD,
+            source: format!("{name}.carve"),
         };
-        s.joints = q;
-        near = Some(q);
+        compile(&d, &opts)
+            .0
+            .unwrap_or_else(|| panic!("{name} compiles"))
+    })
+}
+
+fn program(c: &Compiled) -> Program<'_> {
+    Program {
+        trajectory: &c.trajectory,
+        meta: &c.meta,
+        cuts: &c.cut_meta,
     }
-    traj.arm = Some(ArmInfo::of(arm, &traj.samples[0].joints));
-    traj
 }
 
 #[test]
 fn krl_ptp_carries_the_status_and_turn_of_the_planned_kuka_posture() {
-    let (c, _) = rope();
-    let traj = on_arm("kr6_r900");
-    let program = Program {
-        trajectory: &traj,
-        meta: &c.meta,
-        cuts: &c.cut_meta,
-    };
-    let files = Dialect::Krl.write(&program, &options()).expect("writes");
+    let c = example("rope_kr6");
+    let traj = &c.trajectory;
+    assert_eq!(traj.arm.as_ref().map(|a| a.name.as_str()), Some("kr6_r900"));
+    let files = Dialect::Krl.write(&program(c), &options()).expect("writes");
     let back = Dialect::Krl.parse(&files).expect("reads back");
     // The home target's posture, read back from `S` and `T`.
     let q = traj.samples[0].joints;
@@ -105,13 +102,9 @@ fn krl_ptp_carries_the_status_and_turn_of_the_planned_kuka_posture() {
 
 #[test]
 fn urscript_servoj_streams_the_planned_ur5e_joints() {
-    let (c, _) = rope();
-    let traj = on_arm("ur5e");
-    let program = Program {
-        trajectory: &traj,
-        meta: &c.meta,
-        cuts: &c.cut_meta,
-    };
+    let c = example("rope_ur5e");
+    let traj = &c.trajectory;
+    let program = program(c);
     let servoj = Options {
         ur_motion: UrMotion::Servoj,
         ..options()
@@ -175,6 +168,7 @@ fn urscript_servoj_streams_the_planned_ur5e_joints() {
         assert_eq!((a.t, &a.joints, a.run), (b.t, &b.joints, b.run));
     }
     // Other arms: refused with a clear message.
+    let (c, _) = rope();
     let fr3 = Program {
         trajectory: &c.trajectory,
         meta: &c.meta,

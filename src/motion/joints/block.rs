@@ -43,6 +43,11 @@ pub const SPEED_FRACTION: f64 = 0.9;
 /// them reach (measured: 10.9 rad/s² written where the coarse path kept 9), so the margin
 /// is wider than for speed. The written samples are checked against the full limit.
 pub const ACCEL_FRACTION: f64 = 0.85;
+/// Fraction of a joint's jerk limit a block's coarse path may use: third differences over
+/// the coarse step, like the second, smooth out the written samples' peaks. Only arms
+/// with low jerk limits meet it (the UR5e's and the KR 6's assumed ones; the FR3's
+/// published ones are thousands of rad/s³).
+pub const JERK_FRACTION: f64 = 0.5;
 
 /// The joint plan of one block.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -101,6 +106,26 @@ impl Planned {
     }
 }
 
+/// The posture a block is continued from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Continued {
+    /// The posture (the end of the block before).
+    pub q: Q,
+    /// Whether a fresh start must be in the same configuration of the arm
+    /// ([`crate::robot::arm::Arm::configuration`]).
+    pub keep_configuration: bool,
+}
+
+impl Continued {
+    /// Continued from `q`, keeping its configuration or not.
+    pub fn new(q: &Q, keep_configuration: bool) -> Self {
+        Continued {
+            q: *q,
+            keep_configuration,
+        }
+    }
+}
+
 /// Why no start posture carries a block.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum BlockFailure {
@@ -149,6 +174,16 @@ pub enum BlockFailure {
         /// The acceleration (rad/s²).
         accel: f64,
     },
+    /// Following the block needs `joint` to change its acceleration at `jerk` (rad/s³) at
+    /// block time `t`, above [`JERK_FRACTION`] of its jerk limit.
+    JointJerk {
+        /// Block time (s).
+        t: f64,
+        /// The joint (0-based).
+        joint: usize,
+        /// The jerk (rad/s³).
+        jerk: f64,
+    },
     /// Every posture that follows the block brings the arm or its tool within the
     /// planner's clearance of the cell at block time `t`.
     Collision {
@@ -179,6 +214,7 @@ impl BlockFailure {
             BlockFailure::JointLimit { .. } => "joint_position",
             BlockFailure::JointSpeed { .. } => "joint_speed",
             BlockFailure::JointAcceleration { .. } => "joint_acceleration",
+            BlockFailure::JointJerk { .. } => "joint_jerk",
             BlockFailure::Singular { .. } => "singular",
             BlockFailure::Collision { .. } => "collision",
         }
@@ -192,6 +228,7 @@ impl BlockFailure {
             | BlockFailure::JointLimit { t, .. }
             | BlockFailure::JointSpeed { t, .. }
             | BlockFailure::JointAcceleration { t, .. }
+            | BlockFailure::JointJerk { t, .. }
             | BlockFailure::Singular { t, .. }
             | BlockFailure::Collision { t, .. } => t,
         }
@@ -367,7 +404,8 @@ impl<'r> Tracker<'r> {
 
 /// Plans a block of duration `duration` whose TCP pose at block time `t` is `pose(t)`.
 ///
-/// `from` is the posture the arm comes from (the end of the block before). The block's
+/// `from` is the posture the arm comes from (the end of the block before), and whether
+/// the block must keep its configuration (fresh starts in another are skipped). The block's
 /// start reached from it is tried first, with each [`SelfMotion`] in turn, and taken if
 /// it carries the block with a margin of [`KEEP_MARGIN`], so that consecutive blocks
 /// need no joint move between them. Otherwise the arm's fresh solutions for the block's
@@ -380,7 +418,7 @@ pub fn plan_block(
     robot: &RobotConfig,
     duration: f64,
     pose: &dyn Fn(f64) -> Pose,
-    from: Option<&Q>,
+    from: Option<&Continued>,
     extra_seeds: &[Q],
     bounds: ToolBounds,
 ) -> Result<Planned, BlockFailure> {
@@ -416,6 +454,12 @@ pub fn plan_block(
         }
         None
     };
+    // The configuration a fresh start must be in, if it must keep the one it comes from.
+    let keep = from
+        .filter(|f| f.keep_configuration)
+        .and_then(|f| robot.arm.configuration(&f.q));
+    let in_configuration = |q: &Q| keep.is_none() || robot.arm.configuration(q) == keep;
+    let from = from.map(|f| &f.q);
     if let Some(q) = from.and_then(|f| robot.reach_from(&targets[0], f)) {
         if let Some(plan) = carry(&q, &mut fallback, &mut failure) {
             return Ok(plan);
@@ -433,7 +477,7 @@ pub fn plan_block(
             robot.solutions_from(&targets[0], extra_seeds)
         };
         let mut best: Option<(f64, Planned)> = None;
-        for start in starts {
+        for start in starts.into_iter().filter(|q| in_configuration(q)) {
             if let Some(plan) = carry(&start, &mut fallback, &mut failure) {
                 let c = cost(&plan);
                 if best.as_ref().is_none_or(|(b, _)| c < *b) {
@@ -563,6 +607,12 @@ fn follow(
                 let accel = (q[i] - 2.0 * prev[i] + b[i]).abs() / (dt * dt);
                 if accel > ACCEL_FRACTION * limits.qdd_max[i] {
                     return Err(BlockFailure::JointAcceleration { t, joint: i, accel });
+                }
+            }
+            if let Some([c, b]) = path.len().checked_sub(3).map(|j| [path[j], path[j + 1]]) {
+                let jerk = (q[i] - 3.0 * prev[i] + 3.0 * b[i] - c[i]).abs() / (dt * dt * dt);
+                if jerk > JERK_FRACTION * limits.qddd_max[i] {
+                    return Err(BlockFailure::JointJerk { t, joint: i, jerk });
                 }
             }
             if step > SPEED_FRACTION * limits.qd_max[i] * dt {

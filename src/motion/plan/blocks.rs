@@ -5,7 +5,9 @@
 use super::schedule::{Layout, Span};
 use super::{JointFailure, Pace, MIN_RAMP};
 use crate::motion::interp::CutInterp;
-use crate::motion::joints::block::{move_time, plan_block, raw_pose, BlockFailure, Planned};
+use crate::motion::joints::block::{
+    move_time, plan_block, raw_pose, BlockFailure, Continued, Planned,
+};
 use crate::motion::quintic::{fit, is_still, End, Quintic};
 use crate::motion::sample::{Body, Piece, Turn};
 use crate::motion::travel::{end_state, ramp_point, safe_quintic, start_state};
@@ -79,11 +81,26 @@ pub(super) fn block_pieces<'a>(
         )));
         (d, body)
     };
-    let (w_to, w_from) = (End { v: to.w, ..zero }, End { v: from.w, ..zero });
-    let descent = (!(is_still(&End::rest(b), &to.pos) && to.w == Vector3::zeros()))
-        .then(|| span(&End::rest(b), &to.pos, &zero, &w_to, to.q));
-    let lift = (!(is_still(&from.pos, &End::rest(a)) && from.w == Vector3::zeros()))
-        .then(|| span(&from.pos, &End::rest(a), &w_from, &zero, from.q));
+    let (w_to, w_from) = (
+        End {
+            v: to.w,
+            a: to.alpha,
+            ..zero
+        },
+        End {
+            v: from.w,
+            a: from.alpha,
+            ..zero
+        },
+    );
+    let descent = (!(is_still(&End::rest(b), &to.pos)
+        && to.w == Vector3::zeros()
+        && to.alpha == Vector3::zeros()))
+    .then(|| span(&End::rest(b), &to.pos, &zero, &w_to, to.q));
+    let lift = (!(is_still(&from.pos, &End::rest(a))
+        && from.w == Vector3::zeros()
+        && from.alpha == Vector3::zeros()))
+    .then(|| span(&from.pos, &End::rest(a), &w_from, &zero, from.q));
     let contact = contact.unwrap_or_else(|| contact_times(interp, config.surface_z));
     let layout = Layout {
         descent: descent.as_ref().map(|d| d.0),
@@ -130,7 +147,7 @@ pub(super) fn block<'a>(
     interp: &CutInterp<'a>,
     raise: (f64, f64),
     pace: Pace,
-    prev: Option<&Q>,
+    prev: Option<&Continued>,
     seeds: &[Q],
 ) -> Block<'a> {
     let built = block_pieces(config, cut, interp, raise, pace, None);
@@ -214,6 +231,16 @@ pub(super) fn home(config: &MotionConfig, from: &HomeFrom) -> Result<(Q, Pose), 
     let mut candidates = robot.solutions_from(&target, near.as_slice());
     if candidates.is_empty() {
         candidates = robot.wide_solutions(&target);
+    }
+    if candidates.is_empty() {
+        // Continued from the arm's postures above the first cut, each walked to the home
+        // pose: the home is often reached only from the side the first block did not take.
+        let above = raw_pose(&Pose::new(from.above, from.first_pose.orientation));
+        candidates = robot
+            .wide_solutions(&above)
+            .iter()
+            .filter_map(|q| robot.reach_from(&target, q))
+            .collect();
     }
     // The posture nearest the first block's start, so the first move is short.
     let q = match near {

@@ -34,7 +34,7 @@ mod blocks;
 mod schedule;
 
 use super::interp::CutInterp;
-use super::joints::block::BlockFailure;
+use super::joints::block::{BlockFailure, Continued};
 use super::joints::moves::JointMove;
 use super::joints::route::route;
 use super::sample::{sample, Plan};
@@ -238,29 +238,39 @@ fn schedule_in_runs<S: CutSource + ?Sized>(
                     .last()
                     .and_then(|(b, _)| b.joints.as_ref().ok())
                     .map(|j| j.joints.end);
-                let plan = |p: Pace, prev: Option<&Q>, seeds: &[Q]| {
+                let plan = |p: Pace, prev: Option<&Q>, seeds: &[Q], keep: bool| {
+                    let from = prev.map(|q| Continued::new(q, keep));
                     block(
                         config,
                         &paths[i - w],
                         &interps[i - w],
                         raise[i],
                         p,
-                        prev,
+                        from.as_ref(),
                         seeds,
                     )
                 };
+                // An arm with discrete configurations keeps the one it is in while any
+                // pace carries the block in it: a slower cut rather than the arm
+                // swinging round between cuts.
+                let keeps: &[bool] = match from.and_then(|q| config.robot.arm.configuration(&q)) {
+                    Some(_) => &[true, false],
+                    None => &[false],
+                };
                 let mut b = match (&first, i) {
                     (Some(f), 0) => f.clone(),
-                    _ => plan(Pace::PLANNED, from.as_ref(), &[]),
+                    _ => plan(Pace::PLANNED, from.as_ref(), &[], keeps[0]),
                 };
                 let mut pace = Pace::PLANNED;
                 if b.joints.is_err() {
                     let seeds: Vec<Q> = q_home().into_iter().chain(from).collect();
-                    for &p in &paces {
-                        b = plan(p, from.as_ref(), &seeds);
-                        pace = p;
-                        if b.joints.is_ok() {
-                            break;
+                    'tries: for &keep in keeps {
+                        for &p in &paces {
+                            b = plan(p, from.as_ref(), &seeds, keep);
+                            pace = p;
+                            if b.joints.is_ok() {
+                                break 'tries;
+                            }
                         }
                     }
                 }
@@ -407,7 +417,7 @@ fn raise_dips<S: CutSource + ?Sized>(
                     &interp,
                     raise[i],
                     r.pace,
-                    Some(&start),
+                    Some(&Continued::new(&start, false)),
                     &[],
                 );
                 Recipe::of(b, r.index, raise[i], r.pace, i < passes.keep).map(|r| (i, r))
