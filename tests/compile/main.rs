@@ -1,5 +1,6 @@
 //! The compiler from drawing to trajectory: adapting cuts, timing, the examples and the
-//! standard patterns' examples (evaluated and compiled, snapshotted), the streamed compile,
+//! standard patterns' examples (evaluated and compiled, snapshotted), every carve block of
+//! the README and `docs/` and the figures they quote, the streamed compile,
 //! the compile diagnostics, the `.json` distribution, the fixture's reach and the tool's
 //! flange-to-TCP transform as the output headers give it.
 //!
@@ -13,6 +14,7 @@ mod evaluated;
 mod std_examples;
 
 mod adapt;
+mod docs_examples;
 mod examples;
 mod examples_cli;
 mod fixture_reach;
