@@ -2,7 +2,7 @@
 language-server bench (benches/lsp.rs) and engine tests.
 
 A sampler board tiled with cells: a header, a few patterns with doc comments, then
-cells that mix plain cuts, pattern calls, loops and transforms. Cuts keep to the sizes
+cells that mix plain cuts, pattern calls, loops and transforms. Cuts keep to the board and to the sizes
 of the built-in skills (lines 26-66 mm, arcs r 15-60 mm over 70-110 degrees).
 Deterministic: run `python3 scripts/gen_lsp_big.py` to regenerate it byte for byte.
 """
@@ -17,7 +17,7 @@ head = [
     "// Regenerate with `python3 scripts/gen_lsp_big.py`; do not edit by hand.",
     "units mm",
     "skills default",
-    "workpiece surface_z=-18.2 origin=(350, -90) heading=0deg size=(600, 600)",
+    "workpiece surface_z=-18.2 origin=(350, -90) heading=0deg size=(660, 660)",
     "travel safe_z=12 speed=60mm/s",
     "set plane_offset=-5, tool_tilt=2deg",
     "use rosette from \"std/rosette\"",
@@ -46,8 +46,8 @@ head = [
 ]
 
 def cell(k: int) -> list[str]:
-    x = 20 + (k % 8) * 70
-    y = 20 + (k // 8 % 8) * 70
+    x = 50 + (k % 8) * 70
+    y = 50 + (k // 8 % 8) * 70
     kind = k % 6
     lines = [f"// cell {k}"]
     if kind == 0:
@@ -59,7 +59,7 @@ def cell(k: int) -> list[str]:
     elif kind == 1:
         lines += [
             f"translate ({x}, {y}) {{",
-            f"  pair(length={30 + k % 30}mm, gap={5 + k % 4}mm)",
+            f"  pair(length={30 + k % 8}mm, gap={5 + k % 4}mm)",
             "}",
         ]
     elif kind == 2:

@@ -201,6 +201,20 @@ pub struct Cut {
     pub call_chain: Vec<CallFrame>,
 }
 
+impl Cut {
+    /// Labels a diagnostic with the pattern calls that produced the cut, innermost first.
+    pub fn label_call_chain(&self, d: crate::diag::Diagnostic) -> crate::diag::Diagnostic {
+        let mut d = d;
+        for frame in self.call_chain.iter().rev() {
+            d = d.with_label(
+                frame.span,
+                format!("in a call of pattern `{}`", frame.pattern),
+            );
+        }
+        d
+    }
+}
+
 /// A whole evaluated program.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Drawing {

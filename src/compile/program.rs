@@ -55,14 +55,7 @@ pub fn ood_threshold(model: &SkillModel, k: usize) -> f64 {
 
 /// Labels a diagnostic with the pattern calls that produced the cut.
 pub(crate) fn chain_notes(d: Diagnostic, cut: &Cut) -> Diagnostic {
-    let mut d = d;
-    for frame in cut.call_chain.iter().rev() {
-        d = d.with_label(
-            frame.span,
-            format!("in a call of pattern `{}`", frame.pattern),
-        );
-    }
-    d
+    cut.label_call_chain(d)
 }
 
 /// The skill model a drawing asks for (`skills default` or a library file), with the name

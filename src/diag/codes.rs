@@ -73,6 +73,7 @@ codes! {
     BAD_STEP = "E0306", "a loop step that is zero or points away from the end";
     DEGENERATE_ARC = "E0307", "an arc with no positive radius, or through two equal points";
     DEGENERATE_TRANSFORM = "E0308", "a transform that collapses the drawing (a scale by zero)";
+    CUT_OFF_BOARD = "E0309", "a cut whose curve leaves the board (`workpiece size`)";
     // -- end of geometry and evaluation --
 
     // Program settings and includes (eval).

@@ -12,6 +12,7 @@
 //! (the language server's case). Both return an [`Evaluated`] whose `drawing` is
 //! `Some` exactly when there are no errors.
 
+mod bounds;
 mod builtins;
 mod context;
 mod cut;
@@ -176,6 +177,9 @@ fn run(
     }
     ctx.loading.pop();
     let (settings, cuts) = ctx.finish_settings();
+    if !has_errors(&ctx.diags) {
+        ctx.diags.extend(bounds::check(&settings, &cuts));
+    }
     if !has_errors(&ctx.diags) {
         warn_unused(&mut ctx);
     }
