@@ -1,11 +1,20 @@
-//! `carvec check FILE`: parse and evaluate a program and report its diagnostics.
+//! `carvec check FILE`: say whether a program would compile, and why not.
+//!
+//! By default `check` runs everything `carvec FILE -o OUT` runs (parse, evaluation, the
+//! skill library, recognition and adaptation of every cut, the joint planner and every
+//! check of the trajectory) and writes nothing: the same diagnostics, the same answer.
+//! `--front-end` stops after evaluation (parse, names, units, geometry, settings, the
+//! board's bounds), as an editor does while you type: much faster, but it cannot see
+//! the compile checks (E06xx, E07xx, W07xx).
 //!
 //! Diagnostics go to stderr rendered with ariadne (colour only on a terminal), or to
 //! stdout as one JSON object per line with `--message-format json`. Exit code 0 when
 //! the program has no errors (warnings are fine), 1 when it has, 2 when the file
 //! cannot be read.
 
-use crate::compile::program::{resolve_library, ModelChoice};
+use crate::compile::program::{
+    compile, resolve_library, CompileOptions, ModelChoice, DEFAULT_PERIOD,
+};
 use crate::diag::{json, render, Diagnostic};
 use crate::drawing::Drawing;
 use crate::eval::{evaluate_path, Evaluated};
@@ -33,6 +42,14 @@ pub struct CheckArgs {
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
     pub message_format: MessageFormat,
+    /// Stop after parsing and evaluation (what an editor shows as you type): fast, but
+    /// without the compile's checks (skill library, recognition, joints, trajectory).
+    #[arg(long)]
+    pub front_end: bool,
+    /// The sample rate the compile checks run at, in hertz, as `carvec FILE --rate`
+    /// (the per-sample checks depend on it).
+    #[arg(long, default_value_t = 1.0 / DEFAULT_PERIOD, conflicts_with = "front_end")]
+    pub rate: f64,
 }
 
 /// Evaluates `file`, or prints why it cannot be read (then the exit code is 2).
@@ -113,22 +130,46 @@ pub fn print_stdout(text: &str) {
 
 /// Runs `carvec check`.
 pub fn run(args: CheckArgs) -> ExitCode {
+    if !(args.rate.is_finite() && args.rate > 0.0) {
+        eprintln!("error: `--rate` must be a positive number of hertz");
+        return ExitCode::from(2);
+    }
     let ev = match load(&args.file) {
         Ok(ev) => ev,
         Err(code) => return code,
     };
-    print_diagnostics(&ev, args.message_format);
-    if ev.has_errors() {
-        ExitCode::from(1)
-    } else {
-        if args.message_format == MessageFormat::Human {
-            let n = ev.drawing.as_ref().map_or(0, |d| d.cuts.len());
-            eprintln!(
-                "{}: ok, {n} cut{}",
-                args.file.display(),
-                if n == 1 { "" } else { "s" }
-            );
-        }
-        ExitCode::SUCCESS
+    let mut diags = ev.diagnostics.clone();
+    // The compile, unless asked not to or there is nothing it could compile.
+    let mut compiled = None;
+    if let Some(drawing) = ev
+        .drawing
+        .as_ref()
+        .filter(|d| !args.front_end && !d.cuts.is_empty())
+    {
+        let opts = CompileOptions {
+            period: 1.0 / args.rate,
+            source: args.file.display().to_string(),
+        };
+        let (c, more) = compile(drawing, &opts);
+        compiled = c;
+        diags.extend(more);
     }
+    print_diagnostic_list(&diags, &ev.sources, args.message_format);
+    if diags.iter().any(Diagnostic::is_error) {
+        return ExitCode::from(1);
+    }
+    if args.message_format == MessageFormat::Human {
+        let n = ev.drawing.as_ref().map_or(0, |d| d.cuts.len());
+        let cuts = format!("{n} cut{}", if n == 1 { "" } else { "s" });
+        let what = match &compiled {
+            Some(c) => format!(
+                "compiles: {cuts}, {:.1} s",
+                c.trajectory.samples.last().map_or(0.0, |s| s.t)
+            ),
+            None if n == 0 => format!("ok, {cuts}: nothing to compile"),
+            None => format!("ok, {cuts} (front end only: parse and evaluation)"),
+        };
+        eprintln!("{}: {what}", args.file.display());
+    }
+    ExitCode::SUCCESS
 }

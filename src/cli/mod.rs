@@ -30,7 +30,8 @@ pub mod table;
     carvec examples/rope.carve -o rope.script              a robot program: URScript (.script),\n  \
     \x20                                                      KUKA KRL (.src + .dat), ABB RAPID (.mod),\n  \
     \x20                                                      franky (.py), ROS 2 JointTrajectory (.yaml)\n  \
-    carvec check examples/rope.carve                       report errors and warnings\n  \
+    carvec check examples/rope.carve                       would it compile? every error and warning\n  \
+    carvec check examples/rope.carve --front-end           parse and evaluation only, fast\n  \
     carvec check examples/rope.carve --message-format json one JSON diagnostic per line\n  \
     carvec cuts examples/rope.carve                        table of the lowered cuts\n  \
     carvec cuts examples/rope.carve --json                 the drawing with sampled observations\n  \
@@ -59,7 +60,9 @@ pub enum Command {
     /// Compile a program to a robot trajectory (the default command).
     /// Example: `carvec compile rope.carve -o rope.traj`
     Compile(compile::CompileArgs),
-    /// Parse and evaluate a program and report its diagnostics (exit 1 on errors).
+    /// Say whether a program would compile: run the whole compile (recognition, joints,
+    /// every check) without writing, and report its diagnostics (exit 1 on errors);
+    /// `--front-end` stops after parse and evaluation, fast.
     /// Example: `carvec check rope.carve`
     Check(check::CheckArgs),
     /// Print the lowered cuts of a program as a table, or the drawing as JSON.

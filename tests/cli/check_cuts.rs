@@ -92,3 +92,53 @@ fn cuts_table_and_json() {
     let (code, _, _) = carvec(&["cuts", "tests/ui/eval_bad_step.carve"]);
     assert_eq!(code, 1);
 }
+
+/// The last line `carvec check` prints on stderr.
+fn check_verdict(args: &[&str]) -> (i32, String) {
+    let (code, _, err) = carvec(args);
+    (code, err.lines().last().unwrap_or_default().to_string())
+}
+
+/// `check` runs the whole compile: a program that evaluates but does not compile fails
+/// with the compile's error, as `carvec FILE -o OUT` would, and writes nothing;
+/// `--front-end` stops after evaluation and does not see it.
+#[test]
+fn check_says_whether_the_program_would_compile() {
+    let deep = "tests/compile_ui/check_too_deep.carve";
+    let (code, out, err) = carvec(&["check", deep, "--message-format", "json"]);
+    assert_eq!(code, 1, "{err}");
+    let codes: Vec<String> = out
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).expect("json")["code"].to_string())
+        .collect();
+    assert!(codes.contains(&"\"E0711\"".to_string()), "{codes:?}");
+    let (code, _, err) = carvec(&["check", deep]);
+    assert_eq!(code, 1);
+    assert!(err.contains("[E0711]"), "{err}");
+    let (code, verdict) = check_verdict(&["check", "--front-end", deep]);
+    assert_eq!(code, 0);
+    assert!(
+        verdict.ends_with("ok, 1 cut (front end only: parse and evaluation)"),
+        "{verdict}"
+    );
+    // The per-sample checks run at the rate asked for; a bad rate is a usage error.
+    let (code, _, err) = carvec(&["check", deep, "--rate", "0"]);
+    assert_eq!(code, 2, "{err}");
+}
+
+/// The verdicts `docs/compile.md` quotes are what `check` prints for `examples/rope.carve`.
+#[test]
+fn check_verdicts_in_the_docs_are_carvecs() {
+    let page = std::fs::read_to_string("docs/compile.md").expect("docs/compile.md");
+    for args in [
+        &["check", "examples/rope.carve"][..],
+        &["check", "--front-end", "examples/rope.carve"][..],
+    ] {
+        let (code, verdict) = check_verdict(args);
+        assert_eq!(code, 0, "{verdict}");
+        assert!(
+            page.contains(&format!("`{verdict}`")),
+            "docs/compile.md does not quote `{verdict}`"
+        );
+    }
+}
