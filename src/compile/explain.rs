@@ -342,11 +342,12 @@ fn joint_facts(
     (out, targets)
 }
 
-/// True when the adapted cut is out of distribution: its recognised skill's
-/// log-likelihood is below that skill's [`ood_threshold`] (the W0701 warning).
+/// True when the adapted cut is out of distribution (the W0701 warning): its
+/// recognised skill's log-likelihood is below that skill's [`ood_threshold`], or its
+/// length is outside the skill's demonstrated lengths (see [`super::ood`]).
 pub fn is_out_of_distribution(model: &SkillModel, a: &AdaptedCut) -> bool {
     let rec = &a.recognition;
-    rec.best_score().log_likelihood < ood_threshold(model, rec.best)
+    super::ood::assess(model, rec.best, rec.best_score().log_likelihood, a.length).is_out()
 }
 
 /// Where cut `i` of `drawing` was written.

@@ -12,6 +12,7 @@ pub mod checks;
 pub mod distribution;
 pub mod explain;
 pub mod joint_checks;
+pub mod ood;
 pub mod program;
 pub mod stream;
 pub mod timing;

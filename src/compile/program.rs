@@ -15,6 +15,7 @@ use crate::motion::format::{CutMeta, Meta, Setup, ToolInfo};
 use crate::motion::travel::MAX_SAMPLES;
 use crate::motion::{self, MotionConfig, Thresholds, Trajectory};
 use crate::skills::SkillModel;
+use crate::span::Span;
 
 /// Default output sample period (s): 100 Hz. A Franka controller runs at 1 kHz and
 /// interpolates a reference trajectory; 10 ms keeps files small and is far finer than
@@ -43,15 +44,7 @@ pub struct Compiled {
     pub cut_meta: Vec<CutMeta>,
 }
 
-/// How far below its skill's training log-likelihoods a cut may score before it is
-/// flagged as out of distribution, in training standard deviations below the minimum.
-pub const OOD_MARGIN_STD: f64 = 3.0;
-
-/// The log-likelihood below which a cut scored by component `k` is out of distribution.
-pub fn ood_threshold(model: &SkillModel, k: usize) -> f64 {
-    let s = &model.library.components[k].training_log_likelihood;
-    s.min - OOD_MARGIN_STD * s.std.max(1.0)
-}
+pub use super::ood::{ood_threshold, OOD_MARGIN_STD};
 
 /// Labels a diagnostic with the pattern calls that produced the cut.
 pub(crate) fn chain_notes(d: Diagnostic, cut: &Cut) -> Diagnostic {
@@ -133,28 +126,8 @@ pub fn adapt_range(
     for (cut, result) in cuts.iter().zip(results) {
         match result {
             Ok(a) => {
-                let best = a.recognition.best_score().log_likelihood;
-                if best < ood_threshold(model, a.recognition.best) {
-                    let c = &model.library.components[a.recognition.best];
-                    diags.push(chain_notes(
-                        Diagnostic::warning(
-                            codes::OUT_OF_DISTRIBUTION,
-                            cut.span,
-                            "this cut is unlike every demonstration of the skill library",
-                        )
-                        .with_primary_label(format!(
-                            "log-likelihood {best:.1} under `{}`, trained on {:.1} to {:.1}",
-                            c.name, c.training_log_likelihood.min, c.training_log_likelihood.max
-                        ))
-                        .with_note("the adapted path may tilt or wander where the skills know nothing")
-                        .with_help(format!(
-                            "draw cuts like the demonstrations: `{}` cuts are {:.0} ± {:.0} mm long",
-                            c.name,
-                            c.cut_length.mean * 1e3,
-                            c.cut_length.std * 1e3
-                        )),
-                        cut,
-                    ));
+                if let Some(d) = out_of_distribution(&a, model, cut.span) {
+                    diags.push(chain_notes(d, cut));
                 }
                 if a.depth <= 0.0 {
                     diags.push(chain_notes(air_cut(&a, cut), cut));
@@ -185,6 +158,51 @@ pub fn adapt_range(
         }
     }
     (adapted, diags)
+}
+
+/// W0701 for an adapted cut unlike its recognised skill's demonstrations (see
+/// [`super::ood`]), at the cut's `span`.
+fn out_of_distribution(a: &AdaptedCut, model: &SkillModel, span: Span) -> Option<Diagnostic> {
+    let best = a.recognition.best_score().log_likelihood;
+    let k = a.recognition.best;
+    let verdict = super::ood::assess(model, k, best, a.length);
+    if !verdict.is_out() {
+        return None;
+    }
+    let c = &model.library.components[k];
+    let mm = |m: f64| m * 1e3;
+    let mut reasons = Vec::new();
+    if verdict.unlikely {
+        reasons.push(format!(
+            "log-likelihood {best:.1} under `{}`, trained on {:.1} to {:.1}",
+            c.name, c.training_log_likelihood.min, c.training_log_likelihood.max
+        ));
+    }
+    if let Some(shorter) = verdict.shorter {
+        reasons.push(format!(
+            "{:.1} mm long, {} than every `{}` demonstration ({:.1} to {:.1} mm)",
+            mm(a.length),
+            if shorter { "shorter" } else { "longer" },
+            c.name,
+            mm(c.cut_length.min),
+            mm(c.cut_length.max)
+        ));
+    }
+    Some(
+        Diagnostic::warning(
+            codes::OUT_OF_DISTRIBUTION,
+            span,
+            "this cut is unlike every demonstration of the skill library",
+        )
+        .with_primary_label(reasons.join("; "))
+        .with_note("the adapted path may tilt or wander where the skills know nothing")
+        .with_help(format!(
+            "draw cuts like the demonstrations: `{}` cuts are {:.0} ± {:.0} mm long",
+            c.name,
+            mm(c.cut_length.mean),
+            mm(c.cut_length.std)
+        )),
+    )
 }
 
 /// W0702: the adapted path never goes below the surface, so the cut carves nothing

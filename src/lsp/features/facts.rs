@@ -2,13 +2,13 @@
 //!
 //! [`CutFacts`] is one cut after adaptation (`compile::adapt`): the recognised or forced
 //! skill with its posterior, the log-likelihood beside the skill's training range and
-//! the out-of-distribution verdict of `compile::program::ood_threshold`, the drawn
+//! the out-of-distribution verdict of `compile::ood` (likelihood and length), the drawn
 //! length, the deepest point, and the cut's resolved `tool_tilt` and `plane_offset`.
 //! The spans say which `cut` statement drew it and through which pattern calls, so a
 //! hover on either finds it.
 
 use crate::compile::adapt::AdaptedCut;
-use crate::compile::program::ood_threshold;
+use crate::compile::explain::is_out_of_distribution;
 use crate::drawing::Drawing;
 use crate::skills::SkillModel;
 use crate::span::Span;
@@ -68,8 +68,7 @@ pub fn cut_facts(drawing: &Drawing, adapted: &[AdaptedCut], model: &SkillModel) 
                 recognised: (a.forced && *best != comp.name).then(|| best.clone()),
                 log_likelihood: score.log_likelihood,
                 typical: (t.min, t.max),
-                out_of_distribution: a.recognition.best_score().log_likelihood
-                    < ood_threshold(model, a.recognition.best),
+                out_of_distribution: is_out_of_distribution(model, a),
                 length: a.length,
                 depth: a.depth,
                 tilt: cut.overrides.tool_tilt,

@@ -1,0 +1,125 @@
+//! The out-of-distribution test (W0701, `compile::ood`) is monotone in how far a cut's
+//! length lies outside the demonstrated lengths of the skill that recognised it: once a
+//! length is flagged, every length farther out on the same side is flagged too, whatever
+//! its log-likelihood; and end to end, a line or an arc shorter than every skill's
+//! shortest demonstration (divided by 1 + the tolerance) or longer than every skill's
+//! longest (times it) gets W0701, whichever skill recognises it. Before, a 5 mm line
+//! scored inside `arc_cw`'s training log-likelihoods and passed.
+
+use carvec::compile::ood::{assess, length_distance, LENGTH_TOLERANCE};
+use carvec::compile::program::adapt_all;
+use carvec::eval::evaluate_source;
+use carvec::library::builtin::builtin_model;
+use proptest::prelude::*;
+
+/// Whether the one-cut program `cut` gets W0701, and the skill that recognised it.
+fn flagged(cut: &str) -> (bool, String) {
+    let ev = evaluate_source("ood.carve", &format!("units mm\n{cut}\n"), None);
+    let drawing = ev.drawing.expect("the cut evaluates");
+    let model = builtin_model();
+    let (adapted, diags) = adapt_all(&drawing, model);
+    let skill = model.library.components[adapted[0].recognition.best]
+        .name
+        .clone();
+    (diags.iter().any(|d| d.code.id == "W0701"), skill)
+}
+
+/// The bounds beyond which every skill's length test flags a cut (m).
+fn outside_every_skill() -> (f64, f64) {
+    let c = &builtin_model().library.components;
+    let shortest = c
+        .iter()
+        .map(|c| c.cut_length.min)
+        .fold(f64::INFINITY, f64::min);
+    let longest = c.iter().map(|c| c.cut_length.max).fold(0.0, f64::max);
+    (
+        shortest / (1.0 + LENGTH_TOLERANCE),
+        longest * (1.0 + LENGTH_TOLERANCE),
+    )
+}
+
+#[test]
+fn the_short_lines_of_the_issue_are_out_of_distribution() {
+    for length in [5, 10] {
+        let (out, skill) = flagged(&format!("cut line from (0, 0) to ({length}, 0)"));
+        assert!(out, "a {length} mm line, recognised as `{skill}`, passed");
+    }
+    // Lines as long as the demonstrated straight cuts stay in distribution.
+    for length in [26, 30, 60] {
+        let (out, skill) = flagged(&format!("cut line from (0, 0) to ({length}, 0)"));
+        assert!(
+            !out,
+            "a {length} mm line, recognised as `{skill}`, was flagged"
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// Farther out on the same side is never less flagged, for every skill and any
+    /// log-likelihood; and the distance grows with the factor.
+    #[test]
+    fn the_length_verdict_is_monotone(
+        k in 0usize..4,
+        log_likelihood in 400.0f64..700.0,
+        length in 0.001f64..0.3,
+        factor in 1.0f64..20.0,
+    ) {
+        let model = builtin_model();
+        let lengths = &model.library.components[k].cut_length;
+        let here = assess(model, k, log_likelihood, length);
+        let d = length_distance(length, lengths);
+        if length <= lengths.min {
+            let farther = length / factor;
+            prop_assert!(length_distance(farther, lengths) >= d);
+            if here.shorter == Some(true) {
+                prop_assert_eq!(assess(model, k, log_likelihood, farther).shorter, Some(true));
+            }
+        }
+        if length >= lengths.max {
+            let farther = length * factor;
+            prop_assert!(length_distance(farther, lengths) >= d);
+            if here.shorter == Some(false) {
+                prop_assert_eq!(assess(model, k, log_likelihood, farther).shorter, Some(false));
+            }
+        }
+        // Inside the range the length never flags.
+        if (lengths.min..=lengths.max).contains(&length) {
+            prop_assert_eq!(here.shorter, None);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// End to end: a line or an arc outside every skill's lengths gets W0701, at any
+    /// heading, whichever skill recognises it.
+    #[test]
+    fn cuts_outside_every_skills_lengths_warn(
+        fraction in 0.05f64..0.98,
+        heading in 0.0f64..360.0,
+        radius in 8.0f64..80.0,
+        long in any::<bool>(),
+        arc in any::<bool>(),
+    ) {
+        let (short_below, long_above) = outside_every_skill();
+        // The length in mm: below the short bound, or above the long one (up to twice it).
+        let length = if long {
+            long_above * 1e3 * (1.0 + fraction)
+        } else {
+            short_below * 1e3 * fraction
+        };
+        let cut = if arc {
+            let sweep = (length / radius).to_degrees().min(340.0);
+            let radius = length / sweep.to_radians();
+            format!("cut arc center (0, 0) radius {radius} from {heading}deg to {}deg ccw", heading + sweep)
+        } else {
+            let (s, c) = heading.to_radians().sin_cos();
+            format!("cut line from (0, 0) to ({}, {})", length * c, length * s)
+        };
+        let (out, skill) = flagged(&cut);
+        prop_assert!(out, "`{}` ({:.1} mm), recognised as `{}`, passed", cut, length, skill);
+    }
+}
