@@ -53,6 +53,8 @@ pub struct AdaptedCut {
     pub clock: PhaseClock,
     /// Drawn length (m).
     pub length: f64,
+    /// How far the drawn curve turns (rad, counter-clockwise positive).
+    pub sweep: f64,
     /// Deepest point of the path below the surface (m, positive = below), after
     /// `plane_offset`.
     pub depth: f64,
@@ -65,6 +67,16 @@ pub struct AdaptedCut {
     pub slowed: Option<f64>,
     /// The timed path in the robot base frame.
     pub path: CutPath,
+}
+
+impl AdaptedCut {
+    /// The drawn cut's shape, as the out-of-distribution test compares it.
+    pub fn shape(&self) -> super::ood::Shape {
+        super::ood::Shape {
+            length: self.length,
+            sweep: self.sweep,
+        }
+    }
 }
 
 /// Why a cut could not be adapted.
@@ -228,6 +240,7 @@ pub fn adapt_cut(
         conditioning,
         clock,
         length,
+        sweep: cut.curve.sweep(),
         depth,
         deviation,
         slowed,

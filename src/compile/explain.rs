@@ -347,7 +347,7 @@ fn joint_facts(
 /// length is outside the skill's demonstrated lengths (see [`super::ood`]).
 pub fn is_out_of_distribution(model: &SkillModel, a: &AdaptedCut) -> bool {
     let rec = &a.recognition;
-    super::ood::assess(model, rec.best, rec.best_score().log_likelihood, a.length).is_out()
+    super::ood::assess(model, rec.best, rec.best_score().log_likelihood, a.shape()).is_out()
 }
 
 /// Where cut `i` of `drawing` was written.

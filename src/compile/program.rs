@@ -165,7 +165,7 @@ pub fn adapt_range(
 fn out_of_distribution(a: &AdaptedCut, model: &SkillModel, span: Span) -> Option<Diagnostic> {
     let best = a.recognition.best_score().log_likelihood;
     let k = a.recognition.best;
-    let verdict = super::ood::assess(model, k, best, a.length);
+    let verdict = super::ood::assess(model, k, best, a.shape());
     if !verdict.is_out() {
         return None;
     }
@@ -176,6 +176,25 @@ fn out_of_distribution(a: &AdaptedCut, model: &SkillModel, span: Span) -> Option
         reasons.push(format!(
             "log-likelihood {best:.1} under `{}`, trained on {:.1} to {:.1}",
             c.name, c.training_log_likelihood.min, c.training_log_likelihood.max
+        ));
+    }
+    let deg = |r: f64| r.to_degrees();
+    if let (true, Some(s)) = (verdict.sweep, &c.cut_sweep) {
+        reasons.push(format!(
+            "turning {:.0}°, the `{}` demonstrations turn {:.0}° to {:.0}°",
+            deg(a.sweep),
+            c.name,
+            deg(s.min),
+            deg(s.max)
+        ));
+    }
+    if let (true, Some(s)) = (verdict.curvature, &c.cut_curvature) {
+        reasons.push(format!(
+            "curvature {:.1} 1/m, the `{}` demonstrations {:.1} to {:.1} 1/m",
+            a.shape().curvature(),
+            c.name,
+            s.min,
+            s.max
         ));
     }
     if let Some(shorter) = verdict.shorter {

@@ -1,4 +1,5 @@
-//! Arc-length queries on curves: length, point and tangent at a distance along it.
+//! Arc-length queries on curves: length, point and tangent at a distance along it, and
+//! how far a curve turns.
 //!
 //! Arc length `s` runs from 0 at [`Curve::start`] to [`Curve::length`] at
 //! [`Curve::end`]; queries outside that range are clamped to it. Lines and arcs are
@@ -6,7 +7,30 @@
 
 use super::curve::{p2, Curve, P2};
 
+/// How far a path through `points` turns (rad, counter-clockwise positive): the sum of
+/// the signed angles between consecutive segments (zero-length segments skipped).
+pub fn turning(points: &[[f64; 2]]) -> f64 {
+    let dirs: Vec<P2> = points
+        .windows(2)
+        .map(|w| p2(w[1]) - p2(w[0]))
+        .filter(|d| d.norm() > 0.0)
+        .collect();
+    dirs.windows(2)
+        .map(|d| (d[0].x * d[1].y - d[0].y * d[1].x).atan2(d[0].dot(&d[1])))
+        .sum()
+}
+
 impl Curve {
+    /// How far the curve turns (rad, counter-clockwise positive): 0 for a line, an arc's
+    /// signed sweep, the turning of a polyline's corners.
+    pub fn sweep(&self) -> f64 {
+        match self {
+            Curve::Line { .. } => 0.0,
+            Curve::Arc { sweep, .. } => *sweep,
+            Curve::Polyline { points } => turning(points),
+        }
+    }
+
     /// Length of the curve (m).
     pub fn length(&self) -> f64 {
         match self {

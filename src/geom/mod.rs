@@ -20,5 +20,6 @@ mod tests_sample;
 
 pub use curve::{Aabb, Curve, P2};
 pub use error::GeomError;
+pub use measure::turning;
 pub use sample::{sample, LocalFrame, Observations, DEFAULT_SAMPLES};
 pub use transform::Affine2;

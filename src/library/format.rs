@@ -121,6 +121,14 @@ pub struct Component {
     pub duration: Stats,
     /// Length of the cutting segment in the board plane (m).
     pub cut_length: Stats,
+    /// How far the cutting segment turns in the board plane (rad, counter-clockwise
+    /// positive); absent in libraries learned before carvec recorded it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cut_sweep: Option<Stats>,
+    /// The cutting segment's mean curvature, its sweep over its length (1/m,
+    /// counter-clockwise positive); absent like `cut_sweep`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cut_curvature: Option<Stats>,
     /// Number of demonstrations assigned to this component.
     pub demonstrations: usize,
     /// Log-likelihoods of the training demonstrations' drawn cuts under this component

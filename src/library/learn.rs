@@ -16,6 +16,10 @@ use crate::demos::prepare::{prepare, PrepareParams};
 use crate::demos::{DemoError, DemoSet, Demonstration};
 use crate::geom::sample::{sample, Observations, DEFAULT_SAMPLES};
 use crate::geom::Curve;
+
+/// Points of equal arc length a demonstration's drawn cut is resampled at to measure how
+/// far it turns (`cut_sweep`, `cut_curvature`).
+const SHAPE_POINTS: usize = 50;
 use crate::mixture::{BayesianGaussianMixture, BgmmParams, MixtureError};
 use crate::promp::{Basis, Trajectory};
 use crate::skills::recognize::Likelihood;
@@ -272,6 +276,17 @@ pub fn learn(
             )));
         }
         let (cut_start, cut_end) = (prepared.cut_start, prepared.cut_end);
+        // Sweep and mean curvature of each member's drawn cut (the board-plane path of
+        // its cutting segment, as recognition sees it).
+        let shapes: Vec<(f64, f64)> = prepared
+            .demos
+            .iter()
+            .map(|d| {
+                let path = d.cut_path(&prepared.phases, cut_start, cut_end, SHAPE_POINTS);
+                let sweep = crate::geom::turning(&path);
+                (sweep, sweep / d.cut_length.max(1e-9))
+            })
+            .collect();
         let cov = &model.covariances[k];
         components.push(Component {
             name,
@@ -284,6 +299,8 @@ pub fn learn(
             cut_end,
             duration: stats(members.iter().map(|&i| prepared.demos[i].duration)),
             cut_length: stats(members.iter().map(|&i| prepared.demos[i].cut_length)),
+            cut_sweep: Some(stats(members.iter().map(|&i| shapes[i].0))),
+            cut_curvature: Some(stats(members.iter().map(|&i| shapes[i].1))),
             demonstrations: members.len(),
             // Filled in below, once the recognition model exists.
             training_log_likelihood: stats([0.0]),

@@ -336,6 +336,12 @@ fn validate_component(c: &Component, n: usize, loc: &str) -> Result<(), Problem>
     }
     stats(loc, "duration", &c.duration, true)?;
     stats(loc, "cut_length", &c.cut_length, true)?;
+    if let Some(s) = &c.cut_sweep {
+        stats(loc, "cut_sweep", s, false)?;
+    }
+    if let Some(s) = &c.cut_curvature {
+        stats(loc, "cut_curvature", s, false)?;
+    }
     stats(
         loc,
         "training_log_likelihood",

@@ -38,6 +38,8 @@ fn component(name: &str, weight: f64, n: usize) -> Component {
         cut_end: 0.7,
         duration: stats(6.0),
         cut_length: stats(0.03),
+        cut_sweep: None,
+        cut_curvature: None,
         demonstrations: 5,
         training_log_likelihood: stats(-40.0),
     }

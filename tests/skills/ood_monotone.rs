@@ -6,7 +6,9 @@
 //! longest (times it) gets W0701, whichever skill recognises it. Before, a 5 mm line
 //! scored inside `arc_cw`'s training log-likelihoods and passed.
 
-use carvec::compile::ood::{assess, length_distance, LENGTH_TOLERANCE};
+use carvec::compile::ood::{
+    assess, beyond, length_distance, Shape, LENGTH_TOLERANCE, SWEEP_TOLERANCE,
+};
 use carvec::compile::program::adapt_all;
 use carvec::eval::evaluate_source;
 use carvec::library::builtin::builtin_model;
@@ -68,20 +70,21 @@ proptest! {
     ) {
         let model = builtin_model();
         let lengths = &model.library.components[k].cut_length;
-        let here = assess(model, k, log_likelihood, length);
+        let line = |length: f64| Shape { length, sweep: 0.0 };
+        let here = assess(model, k, log_likelihood, line(length));
         let d = length_distance(length, lengths);
         if length <= lengths.min {
             let farther = length / factor;
             prop_assert!(length_distance(farther, lengths) >= d);
             if here.shorter == Some(true) {
-                prop_assert_eq!(assess(model, k, log_likelihood, farther).shorter, Some(true));
+                prop_assert_eq!(assess(model, k, log_likelihood, line(farther)).shorter, Some(true));
             }
         }
         if length >= lengths.max {
             let farther = length * factor;
             prop_assert!(length_distance(farther, lengths) >= d);
             if here.shorter == Some(false) {
-                prop_assert_eq!(assess(model, k, log_likelihood, farther).shorter, Some(false));
+                prop_assert_eq!(assess(model, k, log_likelihood, line(farther)).shorter, Some(false));
             }
         }
         // Inside the range the length never flags.
@@ -122,4 +125,40 @@ proptest! {
         let (out, skill) = flagged(&cut);
         prop_assert!(out, "`{}` ({:.1} mm), recognised as `{}`, passed", cut, length, skill);
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// The sweep and curvature verdicts are monotone too: a cut turning farther from the
+    /// demonstrated sweeps, on the same side, is never less flagged.
+    #[test]
+    fn the_sweep_and_curvature_verdicts_are_monotone(
+        k in 0usize..4,
+        length in 0.02f64..0.09,
+        sweep in -3.0f64..3.0,
+        more in 0.0f64..3.0,
+    ) {
+        let model = builtin_model();
+        let c = &model.library.components[k];
+        let sweeps = c.cut_sweep.as_ref().expect("the built-in library records sweeps");
+        let here = assess(model, k, 600.0, Shape { length, sweep });
+        let farther = if sweep > sweeps.max { sweep + more } else if sweep < sweeps.min { sweep - more } else { sweep };
+        let there = assess(model, k, 600.0, Shape { length, sweep: farther });
+        prop_assert!(beyond(farther, sweeps, SWEEP_TOLERANCE, LENGTH_TOLERANCE) >= beyond(sweep, sweeps, SWEEP_TOLERANCE, LENGTH_TOLERANCE));
+        if here.sweep {
+            prop_assert!(there.sweep);
+        }
+        if here.curvature {
+            prop_assert!(there.curvature, "{:?} then {:?}", here, there);
+        }
+    }
+}
+
+/// The 19 mm straight line that recognition gives to an arc skill is flagged by its
+/// curvature: the arcs' demonstrations all turn.
+#[test]
+fn a_line_recognised_as_an_arc_is_out_of_distribution() {
+    let (out, skill) = flagged("cut line from (0, 0) to (19, 0)");
+    assert!(out, "a 19 mm line, recognised as `{skill}`, passed");
 }
