@@ -11,7 +11,7 @@
 //! `docs/robots/ros2.md`.
 
 use super::{ReadBack, ReadTarget};
-use crate::motion::format::{push_fixed, Facts, ParseError, Program};
+use crate::motion::format::{push_fixed_bytes, Facts, ParseError, Program};
 use serde_json::Value;
 
 /// Decimals of the velocities (rad/s).
@@ -45,54 +45,56 @@ pub fn write(program: &Program) -> Result<String, String> {
     use rayon::prelude::*;
     const CHUNK: usize = 8192;
     let starts: Vec<usize> = (0..s.len()).step_by(CHUNK).collect();
-    let parts: Vec<String> = starts
+    let parts: Vec<Vec<u8>> = starts
         .par_iter()
         .map(|&from| {
-            let mut part = String::with_capacity(320 * CHUNK);
+            let mut part = Vec::with_capacity(320 * CHUNK);
             for i in from..(from + CHUNK).min(s.len()) {
                 push_point(&mut part, s, i, dof, layout.decimals.joint);
             }
             part
         })
         .collect();
-    out.reserve(parts.iter().map(String::len).sum::<usize>() + 8);
+    out.reserve(parts.iter().map(Vec::len).sum::<usize>() + 8);
     for p in &parts {
-        out.push_str(p);
+        out.push_str(std::str::from_utf8(p).expect("points are ASCII"));
     }
     out.push_str("]\n}\n");
     Ok(out)
 }
 
 /// Appends point `i` of `s` (with the comma and line break after it).
-fn push_point(out: &mut String, s: &[crate::motion::Sample], i: usize, dof: usize, decimals: u32) {
+fn push_point(out: &mut Vec<u8>, s: &[crate::motion::Sample], i: usize, dof: usize, decimals: u32) {
     let x = &s[i];
-    out.push_str("{\"positions\": [");
+    out.extend_from_slice(b"{\"positions\": [");
     for (k, q) in x.joints[..dof].iter().enumerate() {
         if k > 0 {
-            out.push_str(", ");
+            out.extend_from_slice(b", ");
         }
-        push_fixed(out, *q, decimals);
+        push_fixed_bytes(out, *q, decimals);
     }
-    out.push_str("], \"velocities\": [");
+    out.extend_from_slice(b"], \"velocities\": [");
     for k in 0..dof {
         if k > 0 {
-            out.push_str(", ");
+            out.extend_from_slice(b", ");
         }
         let v = if i == 0 || i + 1 == s.len() {
             0.0
         } else {
             (s[i + 1].joints[k] - s[i - 1].joints[k]) / (s[i + 1].t - s[i - 1].t)
         };
-        push_fixed(out, v, VELOCITY_DECIMALS);
+        push_fixed_bytes(out, v, VELOCITY_DECIMALS);
     }
     let ns = (x.t * 1e9).round() as u64;
     let mut digits = itoa::Buffer::new();
-    out.push_str("], \"accelerations\": [], \"effort\": [], \"time_from_start\": {\"sec\": ");
-    out.push_str(digits.format(ns / 1_000_000_000));
-    out.push_str(", \"nanosec\": ");
-    out.push_str(digits.format(ns % 1_000_000_000));
-    out.push_str("}}");
-    out.push_str(if i + 1 == s.len() { "\n" } else { ",\n" });
+    out.extend_from_slice(
+        b"], \"accelerations\": [], \"effort\": [], \"time_from_start\": {\"sec\": ",
+    );
+    out.extend_from_slice(digits.format(ns / 1_000_000_000).as_bytes());
+    out.extend_from_slice(b", \"nanosec\": ");
+    out.extend_from_slice(digits.format(ns % 1_000_000_000).as_bytes());
+    out.extend_from_slice(b"}}");
+    out.extend_from_slice(if i + 1 == s.len() { b"\n" } else { b",\n" });
 }
 
 /// Reads a message back: one target per point, its joints and time.

@@ -4,11 +4,10 @@
 //! sample has none; `q1` … `qn` are the arm's joints (rad).
 
 use super::{
-    joints_from, number, pose_from, push_fixed, push_joints, push_rows, push_sample_numbers, Facts,
-    Layout, ParseError, Parsed, Program, TrajectoryFormat,
+    joints_from, number, pose_from, push_fixed_bytes, push_index, push_joints, push_rows,
+    push_sample_numbers, Facts, Layout, ParseError, Parsed, Program, TrajectoryFormat,
 };
 use crate::motion::{Sample, SegmentKind};
-use std::fmt::Write as _;
 
 /// The header row's pose columns.
 pub const HEADER: &str = "t,x,y,z,qx,qy,qz,qw,kind,cut";
@@ -26,16 +25,16 @@ pub fn header(dof: usize) -> String {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Csv;
 
-pub(super) fn row(out: &mut String, s: &Sample, layout: &Layout) {
-    push_sample_numbers(out, s, &layout.decimals, ',', push_fixed);
-    out.push(',');
-    out.push_str(s.kind.name());
-    out.push(',');
+pub(super) fn row(out: &mut Vec<u8>, s: &Sample, layout: &Layout) {
+    push_sample_numbers(out, s, &layout.decimals, b',', push_fixed_bytes);
+    out.push(b',');
+    out.extend_from_slice(s.kind.name().as_bytes());
+    out.push(b',');
     if let Some(c) = s.cut {
-        let _ = write!(out, "{c}");
+        push_index(out, c);
     }
-    push_joints(out, s, layout, ',', push_fixed);
-    out.push('\n');
+    push_joints(out, s, layout, b',', push_fixed_bytes);
+    out.push(b'\n');
 }
 
 impl TrajectoryFormat for Csv {

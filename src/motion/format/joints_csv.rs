@@ -4,8 +4,8 @@
 //! the joints (rad). The poses are not in the file; `.traj` has both.
 
 use super::{
-    joints_from, number, push_fixed, push_joints, push_rows, Facts, Layout, ParseError, Parsed,
-    Program, TrajectoryFormat,
+    joints_from, number, push_fixed_bytes, push_joints, push_rows, Facts, Layout, ParseError,
+    Parsed, Program, TrajectoryFormat,
 };
 use crate::motion::{ArmInfo, Pose, Sample, SegmentKind};
 
@@ -25,10 +25,10 @@ pub fn header(facts: &Facts) -> String {
     h
 }
 
-pub(super) fn row(out: &mut String, s: &Sample, layout: &Layout) {
-    push_fixed(out, s.t, layout.decimals.time);
-    push_joints(out, s, layout, ',', push_fixed);
-    out.push('\n');
+pub(super) fn row(out: &mut Vec<u8>, s: &Sample, layout: &Layout) {
+    push_fixed_bytes(out, s.t, layout.decimals.time);
+    push_joints(out, s, layout, b',', push_fixed_bytes);
+    out.push(b'\n');
 }
 
 impl TrajectoryFormat for JointsCsv {

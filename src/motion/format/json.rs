@@ -9,15 +9,14 @@
 
 use super::meta::{Board, CheckedLimits, Load, Setup};
 use super::{
-    pose_from, push_fixed, push_joints, push_rows, push_sample_numbers, xyzw, CutMeta, Facts,
-    Layout, Meta, ParseError, Parsed, Program, ToolInfo, TrajectoryFormat, DECIMALS_JOINT,
-    DECIMALS_LINEAR, DECIMALS_POSITION, DECIMALS_QUAT,
+    pose_from, push_fixed_bytes, push_index, push_joints, push_rows, push_sample_numbers, xyzw,
+    CutMeta, Facts, Layout, Meta, ParseError, Parsed, Program, ToolInfo, TrajectoryFormat,
+    DECIMALS_JOINT, DECIMALS_LINEAR, DECIMALS_POSITION, DECIMALS_QUAT,
 };
 use crate::motion::{ArmInfo, Pose, Sample, SegmentKind};
 use crate::robot::arm::{JointLimits, MAX_DOF};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
-use std::fmt::Write as _;
 
 /// The `format` field's value.
 pub const FORMAT_NAME: &str = "carvec-trajectory";
@@ -162,29 +161,27 @@ fn field(out: &mut String, name: &str, value: &impl Serialize) {
 }
 
 /// A JSON number with fixed decimals (`null` if not finite, which JSON cannot hold).
-fn push_number(out: &mut String, x: f64, decimals: u32) {
+fn push_number(out: &mut Vec<u8>, x: f64, decimals: u32) {
     if x.is_finite() {
-        push_fixed(out, x, decimals);
+        push_fixed_bytes(out, x, decimals);
     } else {
-        out.push_str("null");
+        out.extend_from_slice(b"null");
     }
 }
 
 /// One sample row, `    [t,x,y,z,qx,qy,qz,qw,"kind",cut,q1,…],` and a line end.
-fn row(out: &mut String, s: &Sample, layout: &Layout) {
-    out.push_str("    [");
-    push_sample_numbers(out, s, &layout.decimals, ',', push_number);
-    out.push_str(",\"");
-    out.push_str(s.kind.name());
-    out.push_str("\",");
+fn row(out: &mut Vec<u8>, s: &Sample, layout: &Layout) {
+    out.extend_from_slice(b"    [");
+    push_sample_numbers(out, s, &layout.decimals, b',', push_number);
+    out.extend_from_slice(b",\"");
+    out.extend_from_slice(s.kind.name().as_bytes());
+    out.extend_from_slice(b"\",");
     match s.cut {
-        Some(c) => {
-            let _ = write!(out, "{c}");
-        }
-        None => out.push_str("null"),
+        Some(c) => push_index(out, c),
+        None => out.extend_from_slice(b"null"),
     }
-    push_joints(out, s, layout, ',', push_number);
-    out.push_str("],\n");
+    push_joints(out, s, layout, b',', push_number);
+    out.extend_from_slice(b"],\n");
 }
 
 impl TrajectoryFormat for Json {

@@ -13,16 +13,17 @@
 
 pub mod csv;
 mod decimals;
+mod fixed;
 pub mod joints_csv;
 pub mod json;
 mod meta;
 pub mod traj;
 
 pub use decimals::{Decimals, MAX_DECIMALS, NOISE_SHARE};
+pub use fixed::{fixed, push_fixed, push_fixed_bytes};
 pub use meta::{Board, CheckedLimits, CutDistribution, CutMeta, Load, Meta, Setup, ToolInfo};
 
 use super::{Pose, Sample, Trajectory};
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// Decimals of times and of the header's lengths and masses (the fewest a sample time has).
@@ -267,11 +268,11 @@ pub struct RowWriter<W: std::io::Write> {
     out: W,
     row: Row,
     layout: Layout,
-    parts: Vec<String>,
+    parts: Vec<Vec<u8>>,
 }
 
 /// Writes one sample's line (with its end) in a layout.
-pub(crate) type Row = fn(&mut String, &Sample, &Layout);
+pub(crate) type Row = fn(&mut Vec<u8>, &Sample, &Layout);
 
 /// Samples per formatting chunk of [`RowWriter`] (one rayon task each).
 const ROW_CHUNK: usize = 8192;
@@ -313,7 +314,7 @@ impl<W: std::io::Write> RowWriter<W> {
         use rayon::prelude::*;
         let chunks = samples.len().div_ceil(ROW_CHUNK);
         if self.parts.len() < chunks {
-            self.parts.resize_with(chunks, String::new);
+            self.parts.resize_with(chunks, Vec::new);
         }
         let (row, layout) = (self.row, &self.layout);
         self.parts[..chunks]
@@ -326,7 +327,7 @@ impl<W: std::io::Write> RowWriter<W> {
                 }
             });
         for p in &self.parts[..chunks] {
-            self.out.write_all(p.as_bytes())?;
+            self.out.write_all(p)?;
         }
         Ok(())
     }
@@ -338,116 +339,37 @@ impl<W: std::io::Write> RowWriter<W> {
     }
 }
 
-/// Appends `x` with exactly `decimals` decimals; never prints `-0`; `NaN`, `inf`, `-inf`
-/// for non-finite values. Fast path by integer arithmetic (the output of a long program is
-/// millions of numbers).
-pub fn push_fixed(out: &mut String, x: f64, decimals: u32) {
-    let d = decimals as usize;
-    if d >= POW10.len() {
-        let _ = write!(out, "{:.*}", d, x);
-        return;
-    }
-    let scaled = (x * POW10[d] as f64).round();
-    if !scaled.is_finite() || scaled.abs() >= 9.0e15 {
-        if x.is_nan() {
-            out.push_str("NaN");
-        } else if x.is_infinite() {
-            out.push_str(if x > 0.0 { "inf" } else { "-inf" });
-        } else {
-            let _ = write!(out, "{:.*}", d, x);
-        }
-        return;
-    }
-    // Sign, integer part, point, the fraction zero-padded to `d` digits (`itoa` writes
-    // the digits two at a time).
-    let n = scaled as i64;
-    let m = n.unsigned_abs();
-    if n < 0 {
-        out.push('-');
-    }
-    let mut digits = itoa::Buffer::new();
-    let all = digits.format(m);
-    if d == 0 {
-        out.push_str(all);
-    } else if all.len() > d {
-        let (int, frac) = all.split_at(all.len() - d);
-        out.push_str(int);
-        out.push('.');
-        out.push_str(frac);
-    } else {
-        out.push_str("0.");
-        out.push_str(&ZEROS[..d - all.len()]);
-        out.push_str(all);
-    }
-}
-
-/// Zeros to pad a fraction with.
-const ZEROS: &str = "000000000000000";
-
-/// Powers of ten that fit the fast path of [`push_fixed`].
-const POW10: [u64; 16] = [
-    1,
-    10,
-    100,
-    1_000,
-    10_000,
-    100_000,
-    1_000_000,
-    10_000_000,
-    100_000_000,
-    1_000_000_000,
-    10_000_000_000,
-    100_000_000_000,
-    1_000_000_000_000,
-    10_000_000_000_000,
-    100_000_000_000_000,
-    1_000_000_000_000_000,
-];
-
 /// Appends one line per sample, `row` writing each (with its line end); chunks of samples
 /// are formatted in parallel and joined in order, so the text is the same as a sequential
 /// write.
 pub(crate) fn push_rows(out: &mut String, samples: &[Sample], row: Row, layout: &Layout) {
     use rayon::prelude::*;
     const CHUNK: usize = 16_384;
-    if samples.len() <= CHUNK {
-        for s in samples {
-            row(out, s, layout);
-        }
-        return;
-    }
-    let parts: Vec<String> = samples
+    let parts: Vec<Vec<u8>> = samples
         .par_chunks(CHUNK)
         .map(|chunk| {
-            let mut part = String::with_capacity(128 * chunk.len());
+            let mut part = Vec::with_capacity(128 * chunk.len());
             for s in chunk {
                 row(&mut part, s, layout);
             }
             part
         })
         .collect();
-    out.reserve(parts.iter().map(String::len).sum());
+    out.reserve(parts.iter().map(Vec::len).sum());
     for p in &parts {
-        out.push_str(p);
+        out.push_str(std::str::from_utf8(p).expect("rows are ASCII"));
     }
-}
-
-/// `x` with `decimals` decimals, as [`push_fixed`] writes it.
-pub fn fixed(x: f64, decimals: u32) -> String {
-    let mut s = String::new();
-    push_fixed(&mut s, x, decimals);
-    s
 }
 
 /// Appends a sample's eight numbers, `t x y z qx qy qz qw`, with `sep` between them, each
 /// written by `number` with the decimals of `d` (the row writers differ only in the
 /// separator and in how they spell a non-finite number).
 pub(super) fn push_sample_numbers(
-    out: &mut String,
+    out: &mut Vec<u8>,
     s: &Sample,
     d: &Decimals,
-    sep: char,
-    number: fn(&mut String, f64, u32),
+    sep: u8,
+    number: fn(&mut Vec<u8>, f64, u32),
 ) {
     number(out, s.t, d.time);
     for v in s.pose.position.iter() {
@@ -462,16 +384,21 @@ pub(super) fn push_sample_numbers(
 
 /// Appends the joints of a sample in a layout, each after `sep`.
 pub(super) fn push_joints(
-    out: &mut String,
+    out: &mut Vec<u8>,
     s: &Sample,
     layout: &Layout,
-    sep: char,
-    number: fn(&mut String, f64, u32),
+    sep: u8,
+    number: fn(&mut Vec<u8>, f64, u32),
 ) {
     for q in &s.joints[..layout.dof] {
         out.push(sep);
         number(out, *q, layout.decimals.joint);
     }
+}
+
+/// Appends a cut index.
+pub(super) fn push_index(out: &mut Vec<u8>, i: usize) {
+    out.extend_from_slice(itoa::Buffer::new().format(i).as_bytes());
 }
 
 /// Reads `dof` joint fields into a joint vector (the rest 0).
@@ -519,25 +446,6 @@ pub(crate) fn pose_from(v: &[f64; 7]) -> Pose {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn fixed_decimals() {
-        assert_eq!(fixed(0.0, 3), "0.000");
-        assert_eq!(fixed(-0.0, 3), "0.000");
-        assert_eq!(fixed(-0.0004, 3), "0.000");
-        assert_eq!(fixed(-0.0006, 3), "-0.001");
-        assert_eq!(fixed(1.25, 1), "1.3");
-        assert_eq!(fixed(-12.5e-6, 6), "-0.000013");
-        assert_eq!(fixed(123.456789, 6), "123.456789");
-        assert_eq!(fixed(7.0, 0), "7");
-        assert_eq!(fixed(f64::NAN, 6), "NaN");
-        assert_eq!(fixed(f64::NEG_INFINITY, 6), "-inf");
-        assert_eq!(fixed(1e300, 2).len(), 304);
-        assert_eq!(fixed(0.1, 20), format!("{:.20}", 0.1));
-        assert_eq!(fixed(-1234567.0000005, 6), "-1234567.000001");
-        assert_eq!(fixed(0.000000001, 9), "0.000000001");
-        assert_eq!(fixed(-0.999999999, 9), "-0.999999999");
-    }
 
     #[test]
     fn formats_by_extension_and_name() {

@@ -9,14 +9,13 @@
 
 use super::meta::{Board, CheckedLimits, Load, Setup};
 use super::{
-    fixed, joints_from, number, pose_from, push_fixed, push_joints, push_rows, push_sample_numbers,
-    xyzw, Facts, Layout, Meta, ParseError, Parsed, Program, ToolInfo, TrajectoryFormat,
-    DECIMALS_JOINT, DECIMALS_LINEAR, DECIMALS_POSITION, DECIMALS_QUAT,
+    fixed, joints_from, number, pose_from, push_fixed, push_fixed_bytes, push_index, push_joints,
+    push_rows, push_sample_numbers, xyzw, Facts, Layout, Meta, ParseError, Parsed, Program,
+    ToolInfo, TrajectoryFormat, DECIMALS_JOINT, DECIMALS_LINEAR, DECIMALS_POSITION, DECIMALS_QUAT,
 };
 use crate::motion::{ArmInfo, Pose, Sample, SegmentKind};
 use crate::robot::arm::{JointLimits, MAX_DOF};
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 
 /// The first header line, with the format version.
 pub const MAGIC: &str = "# carvec-traj 1";
@@ -70,24 +69,22 @@ fn pose_text(p: &Pose) -> String {
 }
 
 /// Appends one sample line (without the newline) in a layout.
-pub fn push_sample(out: &mut String, s: &Sample, layout: &Layout) {
-    push_sample_numbers(out, s, &layout.decimals, ' ', push_fixed);
-    out.push(' ');
-    out.push_str(s.kind.name());
-    out.push(' ');
+pub fn push_sample(out: &mut Vec<u8>, s: &Sample, layout: &Layout) {
+    push_sample_numbers(out, s, &layout.decimals, b' ', push_fixed_bytes);
+    out.push(b' ');
+    out.extend_from_slice(s.kind.name().as_bytes());
+    out.push(b' ');
     match s.cut {
-        Some(c) => {
-            let _ = write!(out, "{c}");
-        }
-        None => out.push('-'),
+        Some(c) => push_index(out, c),
+        None => out.push(b'-'),
     }
-    push_joints(out, s, layout, ' ', push_fixed);
+    push_joints(out, s, layout, b' ', push_fixed_bytes);
 }
 
 /// One sample line with its newline.
-pub(super) fn row(out: &mut String, s: &Sample, layout: &Layout) {
+pub(super) fn row(out: &mut Vec<u8>, s: &Sample, layout: &Layout) {
     push_sample(out, s, layout);
-    out.push('\n');
+    out.push(b'\n');
 }
 
 /// The joint column names: `q1` … `qn`.
