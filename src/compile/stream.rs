@@ -29,7 +29,9 @@ use crate::drawing::Drawing;
 use crate::motion::check::{Checker, BLOCK};
 use crate::motion::format::{Facts, Format, Meta, RowWriter, Setup, ToolInfo};
 use crate::motion::travel::MAX_STREAMED_SAMPLES;
-use crate::motion::{self, CutPath, CutSource, Hemisphere, MotionConfig, Passes, Thresholds};
+use crate::motion::{
+    self, CutPath, CutSource, Hemisphere, MotionConfig, Passes, Sample, Thresholds,
+};
 use crate::skills::SkillModel;
 use std::borrow::Cow;
 use std::io::Write;
@@ -262,6 +264,12 @@ impl Job<'_> {
                 block.clear();
                 Ok(())
             };
+            // A full block waits in `ready` and is checked and written while the next
+            // one is sampled (the writing is partly sequential: the file, the carried
+            // differences), so that both cores stay busy; the blocks are still checked
+            // and written in order.
+            let mut ready: Option<Vec<Sample>> = None;
+            let mut spare: Option<Vec<Sample>> = None;
             for a in (0..blocks).step_by(window.max(1)) {
                 let range = a..(a + window.max(1)).min(blocks);
                 let paths = source.paths(range.clone());
@@ -269,12 +277,27 @@ impl Job<'_> {
                 let mut todo = plan.samples();
                 while !todo.is_empty() {
                     let take = (BLOCK - block.len()).min(todo.len());
-                    plan.sample_onto(todo.start..todo.start + take, &mut block);
+                    let next = todo.start..todo.start + take;
                     todo.start += take;
+                    match ready.take() {
+                        Some(mut full) => {
+                            let (plan, block) = (&plan, &mut block);
+                            rayon::in_place_scope(|s| {
+                                s.spawn(move |_| plan.sample_onto(next, block));
+                                flush(&mut full)
+                            })?;
+                            spare = Some(full);
+                        }
+                        None => plan.sample_onto(next, &mut block),
+                    }
                     if block.len() == BLOCK {
-                        flush(&mut block)?;
+                        let empty = spare.take().unwrap_or_else(|| Vec::with_capacity(BLOCK));
+                        ready = Some(std::mem::replace(&mut block, empty));
                     }
                 }
+            }
+            if let Some(mut full) = ready.take() {
+                flush(&mut full)?;
             }
             if !block.is_empty() {
                 flush(&mut block)?;

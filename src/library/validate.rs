@@ -90,58 +90,70 @@ pub fn parse_library(source: &str, text: &str) -> Result<SkillLibrary, LibraryEr
         location,
         message,
     };
-    // Check the tag and version first so an old or foreign file gets the right message.
-    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
-        err(
-            Some(format!("line {}, column {}", e.line(), e.column())),
-            format!("not valid JSON: {}", strip_position(&e.to_string())),
-        )
-    })?;
-    match value.get("format").and_then(|v| v.as_str()) {
-        Some(FORMAT_TAG) => {}
-        Some(other) => {
-            return Err(err(
-                None,
-                format!("not a skill library (format is `{other}`, expected `{FORMAT_TAG}`)"),
-            ))
+    // A library of this version parses straight into its types (the built-in one is
+    // read at every compile: 2 MB, where building a generic JSON value first took as
+    // long as the rest of a short compile). Only a file that does not parse is read as a
+    // generic value, so that an old or foreign file gets the message about its tag or
+    // version rather than about the first field it lacks.
+    match serde_json::from_str::<SkillLibrary>(text) {
+        Ok(lib) => {
+            check_tag(Some(lib.format.as_str())).map_err(|(l, m)| err(l, m))?;
+            check_version(Some(&serde_json::Value::from(lib.version)))
+                .map_err(|(l, m)| err(l, m))?;
+            validate(&lib).map_err(|(location, message)| err(location, message))?;
+            Ok(lib)
         }
-        None => {
-            return Err(err(
-                None,
-                format!("not a skill library (no `format: \"{FORMAT_TAG}\"` field)"),
+        Err(e) => {
+            let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+                err(
+                    Some(format!("line {}, column {}", e.line(), e.column())),
+                    format!("not valid JSON: {}", strip_position(&e.to_string())),
+                )
+            })?;
+            check_tag(value.get("format").and_then(|v| v.as_str())).map_err(|(l, m)| err(l, m))?;
+            check_version(value.get("version")).map_err(|(l, m)| err(l, m))?;
+            Err(err(
+                Some(format!("line {}, column {}", e.line(), e.column())),
+                format!("malformed library: {}", strip_position(&e.to_string())),
             ))
         }
     }
-    match value.get("version").and_then(|v| v.as_u64()) {
-        Some(v) if v == FORMAT_VERSION as u64 => {}
-        Some(v) => {
-            return Err(err(
+}
+
+/// The library's `format` tag is [`FORMAT_TAG`].
+fn check_tag(tag: Option<&str>) -> Result<(), Problem> {
+    match tag {
+        Some(FORMAT_TAG) => Ok(()),
+        Some(other) => Err((
+            None,
+            format!("not a skill library (format is `{other}`, expected `{FORMAT_TAG}`)"),
+        )),
+        None => Err((
+            None,
+            format!("not a skill library (no `format: \"{FORMAT_TAG}\"` field)"),
+        )),
+    }
+}
+
+/// The library's `version` is [`FORMAT_VERSION`].
+fn check_version(version: Option<&serde_json::Value>) -> Result<(), Problem> {
+    match version {
+        Some(v) => match v.as_u64() {
+            Some(n) if n == FORMAT_VERSION as u64 => Ok(()),
+            Some(n) => Err((
                 Some("version".into()),
                 format!(
-                    "unsupported version {v}; this carvec reads version {FORMAT_VERSION}, \
+                    "unsupported version {n}; this carvec reads version {FORMAT_VERSION}, \
                      relearn the library with `carvec learn`"
                 ),
-            ))
-        }
-        None => match value.get("version") {
-            Some(v) => {
-                return Err(err(
-                    Some("version".into()),
-                    format!("`version` must be a whole number, found {v}"),
-                ))
-            }
-            None => return Err(err(None, "missing `version`".into())),
+            )),
+            None => Err((
+                Some("version".into()),
+                format!("`version` must be a whole number, found {v}"),
+            )),
         },
+        None => Err((None, "missing `version`".into())),
     }
-    // Parsed again from the text (not from the value), so an error has its line.
-    let lib: SkillLibrary = serde_json::from_str(text).map_err(|e| {
-        err(
-            Some(format!("line {}, column {}", e.line(), e.column())),
-            format!("malformed library: {}", strip_position(&e.to_string())),
-        )
-    })?;
-    validate(&lib).map_err(|(location, message)| err(location, message))?;
-    Ok(lib)
 }
 
 fn strip_position(msg: &str) -> String {

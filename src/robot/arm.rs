@@ -12,6 +12,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::raw::{Raw, V3};
+use super::trig::Trig;
 
 /// The most joints an arm may have.
 pub const MAX_DOF: usize = 7;
@@ -36,6 +37,16 @@ pub struct JointLimits {
     pub qdd_max: Q,
     /// Jerk limits (rad/s³).
     pub qddd_max: Q,
+}
+
+/// How close a continuation solve brings the tool to its target: the distance (m) and the
+/// rotation angle (rad) it may leave.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// Largest position error (m).
+    pub pos: f64,
+    /// Largest orientation error (rad).
+    pub rot: f64,
 }
 
 /// A serial arm.
@@ -106,6 +117,22 @@ pub trait Arm: Send + Sync {
     /// in this solve, as far as the null space allows (ignored by non-redundant arms);
     /// callers pass a posture a small step from `near` for a gradual pull.
     fn solve_near(&self, target: &Raw, tool: &Raw, near: &Q, bias: &Q) -> Option<Q>;
+    /// [`solve_near`](Arm::solve_near) to within `tol` instead of the arm's own (tighter)
+    /// tolerance, where the arm's solve is numerical, with the joint angles' sines and
+    /// cosines carried in `trig` from the solve before; closed-form solves are exact and
+    /// ignore both. The output samples are followed this way (see
+    /// [`crate::motion::joints::block::FOLLOW_TOLERANCE`]).
+    fn solve_near_within(
+        &self,
+        target: &Raw,
+        tool: &Raw,
+        near: &Q,
+        bias: &Q,
+        _tol: Tolerance,
+        _trig: &mut Trig,
+    ) -> Option<Q> {
+        self.solve_near(target, tool, near, bias)
+    }
 }
 
 impl JointLimits {

@@ -130,13 +130,20 @@ const TWIST: [(f64, f64); DOF] = [
     (1.0, 0.0),
 ];
 
-/// `t * RotX(alpha) * TransX(a) * RotZ(theta) * TransZ(d)` for one DH row and joint angle
-/// `theta`, by columns (forward kinematics runs millions of times per compile): with
-/// `c0, c1, c2` the columns of `t`'s rotation and `u = ca c1 + sa c2`,
-/// `v = ca c2 - sa c1`, the new columns are `ct c0 + st u`, `ct u - st c0` and `v`, and
-/// the origin moves by `a c0 + d v`.
-fn dh_step(t: &Raw, row: &DhRow, (sa, ca): (f64, f64), theta: f64) -> Raw {
-    let (st, ct) = theta.sin_cos();
+/// [`dh_step_sc`] of the angle `theta` (the tests' entry).
+#[cfg(test)]
+fn dh_step(t: &Raw, row: &DhRow, twist: (f64, f64), theta: f64) -> Raw {
+    dh_step_sc(t, row, twist, theta.sin_cos())
+}
+
+/// `t * RotX(alpha) * TransX(a) * RotZ(theta) * TransZ(d)` for one DH row, the twist
+/// `alpha` and the joint angle `theta` given by their sines and cosines, by columns
+/// (forward kinematics runs millions of times per compile): with `c0, c1, c2` the
+/// columns of `t`'s rotation and `u = ca c1 + sa c2`, `v = ca c2 - sa c1`, the new
+/// columns are `ct c0 + st u`, `ct u - st c0` and `v`, and the origin moves by
+/// `a c0 + d v`.
+#[inline(always)]
+fn dh_step_sc(t: &Raw, row: &DhRow, (sa, ca): (f64, f64), (st, ct): (f64, f64)) -> Raw {
     let col = |j: usize| [t.r[0][j], t.r[1][j], t.r[2][j]];
     let (c0, c1, c2) = (col(0), col(1), col(2));
     let u: [f64; 3] = std::array::from_fn(|i| ca * c1[i] + sa * c2[i]);
@@ -150,10 +157,16 @@ fn dh_step(t: &Raw, row: &DhRow, (sa, ca): (f64, f64), theta: f64) -> Raw {
 /// The frames of joints 1..=7 (each joint turns about its frame's z-axis) and the
 /// flange, all in the robot base frame.
 pub fn frames_raw(q: &Joints) -> ([Raw; DOF], Raw) {
+    frames_from_trig(&std::array::from_fn(|i| q[i].sin_cos()))
+}
+
+/// [`frames_raw`] from the joint angles' sines and cosines (see
+/// [`crate::robot::trig::Trig`]).
+pub fn frames_from_trig(sc: &[(f64, f64); DOF]) -> ([Raw; DOF], Raw) {
     let mut out = [Raw::IDENTITY; DOF];
     let mut t = Raw::IDENTITY;
     for (i, row) in DH.iter().enumerate() {
-        t = dh_step(&t, row, TWIST[i], q[i]);
+        t = dh_step_sc(&t, row, TWIST[i], sc[i]);
         out[i] = t;
     }
     let flange = t.mul(&Raw {

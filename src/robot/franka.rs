@@ -11,10 +11,12 @@
 // Index loops read like the matrix formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
-use super::arm::{Arm, Jac, JointLimits, MAX_DOF, Q};
+use super::arm::{Arm, Jac, JointLimits, Tolerance, MAX_DOF, Q};
+use super::certify::step_converged;
 use super::fr3::{self, DOF};
 use super::ik::{norm3, pose_error};
 use super::raw::{solve_spd6, Raw};
+use super::trig::Trig;
 
 /// Franka's published FR3 joint limits.
 pub const FR3_LIMITS: JointLimits = JointLimits {
@@ -40,6 +42,11 @@ pub const FR3_JOINT_NAMES: [&str; 7] = [
 pub const POS_TOL: f64 = 1e-8;
 /// Orientation tolerance of a continuation solve (rad).
 pub const ROT_TOL: f64 = 1e-7;
+/// [`POS_TOL`] and [`ROT_TOL`] together.
+const SOLVE_TOLERANCE: Tolerance = Tolerance {
+    pos: POS_TOL,
+    rot: ROT_TOL,
+};
 /// Newton iterations a continuation solve may take.
 const MAX_ITERS: usize = 30;
 /// Damping (squared) of the least-squares step.
@@ -253,14 +260,34 @@ impl Arm for Fr3 {
     }
 
     fn solve_near(&self, target: &Raw, tool: &Raw, near: &Q, bias: &Q) -> Option<Q> {
+        self.solve_near_within(
+            target,
+            tool,
+            near,
+            bias,
+            SOLVE_TOLERANCE,
+            &mut Trig::fresh(),
+        )
+    }
+
+    fn solve_near_within(
+        &self,
+        target: &Raw,
+        tool: &Raw,
+        near: &Q,
+        bias: &Q,
+        tol: Tolerance,
+        trig: &mut Trig,
+    ) -> Option<Q> {
         let l = &FR3_LIMITS;
         let mut q = *near;
+        let reach = fr3::chain_length() + norm3(&tool.p);
         for iter in 0..=MAX_ITERS {
-            let (frames, flange) = fr3::frames_raw(&to7(&q));
+            let (frames, flange) = fr3::frames_from_trig(&trig.of::<DOF>(&q));
             let pose = flange.mul(tool);
             let mut e = pose_error(target, &pose);
             let (ep, er) = (norm3(&e[0..3]), norm3(&e[3..6]));
-            if iter > 0 && ep < POS_TOL && er < ROT_TOL {
+            if iter > 0 && ep < tol.pos && er < tol.rot {
                 return l.within(&q, DOF, 0.0).then_some(q);
             }
             if iter == MAX_ITERS {
@@ -284,8 +311,14 @@ impl Arm for Fr3 {
                 std::array::from_fn(|r| e[r] - (0..DOF).map(|k| j[r][k] * b[k]).sum::<f64>());
             let x = solve_spd6(&jjt(&j, DAMPING2), &rhs)?;
             let dq = jt(&j, &x);
+            let mut moved = 0.0;
             for k in 0..DOF {
-                q[k] += b[k] + dq[k];
+                let d = b[k] + dq[k];
+                q[k] += d;
+                moved += d.abs();
+            }
+            if scale == 1.0 && step_converged(&x, moved, er, reach, DAMPING2, tol) {
+                return l.within(&q, DOF, 0.0).then_some(q);
             }
         }
         None

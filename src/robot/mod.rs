@@ -8,16 +8,20 @@
 //!
 //! [`arm`] is the abstraction the joint planner works with; [`franka`] implements it for
 //! the FR3 (Franka's published limits, continuation IK on the redundant arm), [`ur5e`]
-//! and [`kr6_r900`] for two six-axis arms with closed-form inverses ([`analytic`]).
+//! and [`kr6_r900`] for two six-axis arms with closed-form inverses ([`analytic`]);
+//! [`certify`] bounds what a Newton step of the FR3's continuation solve leaves, [`trig`]
+//! carries joint angles' sines and cosines along a densely sampled path.
 
 pub mod analytic;
 pub mod arm;
+pub mod certify;
 pub mod fixture;
 pub mod fr3;
 pub mod franka;
 pub mod ik;
 pub mod kr6_r900;
 pub mod raw;
+pub mod trig;
 pub mod ur5e;
 
 pub use fixture::GougeFixture;

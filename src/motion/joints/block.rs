@@ -17,8 +17,9 @@
 use super::moves::{JointMove, ToolBounds};
 use super::{extrapolate, RobotConfig};
 use crate::motion::Pose;
-use crate::robot::arm::Q;
+use crate::robot::arm::{Tolerance, Q};
 use crate::robot::raw::{solve_spd6, Raw};
+use crate::robot::trig::Trig;
 use nalgebra::{Matrix6, SymmetricEigen};
 
 /// Time step of the start-posture search along a block (s).
@@ -26,6 +27,15 @@ pub const COARSE_STEP: f64 = 0.04;
 /// A block continued from the posture the block before ends in is kept if it stays this
 /// far (rad) from every limit.
 pub const KEEP_MARGIN: f64 = 0.1;
+/// How close the output samples' postures put the tool to the sampled poses (0.1 µm,
+/// 0.2″): a hundred times inside the 0.01 mm and 0.01° the written joints are checked to
+/// within, and loose enough that most samples' solves need one forward kinematics
+/// (see `Fr3::solve_near_within`). The planner's coarse paths are solved to the arm's
+/// own tighter tolerance, so that a plan does not depend on how it is sampled.
+pub const FOLLOW_TOLERANCE: Tolerance = Tolerance {
+    pos: 1e-7,
+    rot: 1e-6,
+};
 /// Smallest singular value of the Jacobian below which a pose is too close to a
 /// singularity: there the joints must move fast for slow tool motion.
 pub const MIN_SINGULAR_VALUE: f64 = 0.02;
@@ -313,9 +323,12 @@ pub struct Tracker<'r> {
     dt: f64,
     mode: SelfMotion,
     guide: Option<&'r Planned>,
+    tol: Option<Tolerance>,
+    trig: Trig,
     anchor: Q,
     prev: Q,
     before: Option<Q>,
+    earlier: Option<Q>,
 }
 
 impl<'r> Tracker<'r> {
@@ -332,9 +345,12 @@ impl<'r> Tracker<'r> {
             dt,
             mode,
             guide: None,
+            tol: None,
+            trig: Trig::fresh(),
             anchor: start,
             prev: start,
             before: None,
+            earlier: None,
         }
     }
 
@@ -344,6 +360,8 @@ impl<'r> Tracker<'r> {
     pub fn guided(robot: &'r RobotConfig, planned: &'r Planned, dt: f64) -> Self {
         Tracker {
             guide: Some(planned),
+            tol: Some(FOLLOW_TOLERANCE),
+            trig: Trig::carried(),
             ..Tracker::new(robot, planned.joints.start, dt, planned.joints.mode)
         }
     }
@@ -377,11 +395,18 @@ impl<'r> Tracker<'r> {
         self.step(target, bias)
     }
 
-    /// The posture the path through the last two would reach next.
+    /// The posture the path through the last two would reach next; a guided tracker
+    /// (the output samples, 10 ms or less apart) extrapolates the last three by a
+    /// parabola, which puts its first step within about 10^-4 rad of the solution, close
+    /// enough for the solve to certify it without a second forward kinematics.
     fn guess(&self) -> Q {
-        match self.before {
-            Some(b) => extrapolate(&self.prev, &b),
-            None => self.prev,
+        match (self.before, self.earlier) {
+            (Some(b), Some(c)) if self.guide.is_some() => {
+                let a = &self.prev;
+                std::array::from_fn(|i| 3.0 * (a[i] - b[i]) + c[i])
+            }
+            (Some(b), _) => extrapolate(&self.prev, &b),
+            _ => self.prev,
         }
     }
 
@@ -390,12 +415,17 @@ impl<'r> Tracker<'r> {
         let guess = self.guess();
         let arm = self.robot.arm;
         let tool = &self.robot.tool;
+        let trig = &mut self.trig;
+        let mut solve = |near: &Q, bias: &Q| match self.tol {
+            Some(tol) => arm.solve_near_within(target, tool, near, bias, tol, trig),
+            None => arm.solve_near(target, tool, near, bias),
+        };
         // Without the self-motion if the step with it does not converge.
-        let q = arm
-            .solve_near(target, tool, &guess, &bias)
-            .or_else(|| arm.solve_near(target, tool, &bias, &bias))
-            .or_else(|| arm.solve_near(target, tool, &self.prev, &bias))
-            .or_else(|| arm.solve_near(target, tool, &guess, &guess))?;
+        let q = solve(&guess, &bias)
+            .or_else(|| solve(&bias, &bias))
+            .or_else(|| solve(&self.prev, &bias))
+            .or_else(|| solve(&guess, &guess))?;
+        self.earlier = self.before;
         self.before = Some(self.prev);
         self.prev = q;
         Some(q)
