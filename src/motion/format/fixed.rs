@@ -127,10 +127,32 @@ fn put_last(block: &mut [u8; BLOCK], i: usize, v: u64, n: usize) {
 #[inline(always)]
 fn render(neg: bool, m: u64, d: usize, block: &mut [u8; BLOCK]) -> usize {
     let (int, frac) = split(m, d);
-    let int_digits = int.checked_ilog10().map_or(1, |l| l as usize + 1);
     // The sign's byte is the first digit's when there is no sign.
     block[0] = b'-';
-    let mut i = usize::from(neg);
+    let i = usize::from(neg);
+    // Most numbers written are angles, quaternions, metres and speeds below 10 with
+    // 6 or 9 decimals: one integer digit, and the fraction in one eight-digit word (and
+    // a digit before it at 9 decimals).
+    if int < 10 && (1..=9).contains(&d) {
+        block[i] = b'0' + int as u8;
+        block[i + 1] = b'.';
+        if d == 9 {
+            block[i + 2] = b'0' + (frac / 100_000_000) as u8;
+            block[i + 3..i + 11].copy_from_slice(&eight_digits(frac % 100_000_000));
+        } else {
+            let word = u64::from_le_bytes(eight_digits(frac)) >> (8 * (8 - d));
+            block[i + 2..i + 10].copy_from_slice(&word.to_le_bytes());
+        }
+        return i + 2 + d;
+    }
+    render_long(i, int, frac, d, block)
+}
+
+/// [`render`] of a number with more than one integer digit, or more than nine or no
+/// decimals, after the sign (`i` its length).
+#[inline(always)]
+fn render_long(mut i: usize, int: u64, frac: u64, d: usize, block: &mut [u8; BLOCK]) -> usize {
+    let int_digits = int.checked_ilog10().map_or(1, |l| l as usize + 1);
     put_last(block, i, int, int_digits);
     i += int_digits;
     if d > 0 {
