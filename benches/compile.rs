@@ -26,8 +26,9 @@ fn distinct_cuts(n: usize) -> Drawing {
         "units mm\nworkpiece surface_z=-18.2 origin=(400, -150) heading=0deg size=(600, 600)\n",
     );
     for i in 0..n {
-        let x = 40.0 + (i % 20) as f64 * 25.0;
-        let y = 40.0 + (i / 20 % 20) as f64 * 25.0;
+        // On the board with the longest line or widest arc (70 mm, 60 mm radius).
+        let x = 80.0 + (i % 20) as f64 * 22.0;
+        let y = 80.0 + (i / 20 % 20) as f64 * 22.0;
         let f = i as f64 * 0.618_034;
         let f = f - f.floor();
         if i % 2 == 0 {
