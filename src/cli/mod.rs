@@ -12,6 +12,7 @@ pub mod compile;
 pub mod cuts;
 pub mod demos;
 pub mod explain;
+pub mod fmt;
 pub mod learn;
 pub mod lsp;
 pub mod output;
@@ -42,7 +43,8 @@ pub mod table;
     carvec learn stdlib/demos/synthetic -o oak.json        learn a skill library from demonstrations\n  \
     carvec skills show default                             the skills of the built-in library\n  \
     carvec skills plot default -o skills.svg               draw them (mean ± 2σ over phase)\n  \
-    carvec lsp                                             language server for editors (stdio)\n\n\
+    carvec lsp                                             language server for editors (stdio)\n  \
+    carvec fmt examples/rope.carve                         rewrite in the canonical layout (--check: list)\n\n\
     Exit codes: 0 ok, 1 the program has errors, 2 usage or I/O errors. Docs: docs/README.md\n\
     Limits on input (nesting 64, files 4 MiB, 100 messages printed, ...): docs/limits.md")]
 pub struct Cli {
@@ -79,6 +81,11 @@ pub enum Command {
     /// Learn a skill library from a folder of demonstrations.
     /// Example: `carvec learn demos/ -o oak.json`
     Learn(Box<learn::LearnArgs>),
+    /// Format programs in place in the canonical layout, keeping every comment; files
+    /// with syntax errors are refused; `--check` lists the files that would change
+    /// (exit 1); `-` formats stdin to stdout (see docs/language/formatting.md).
+    /// Example: `carvec fmt rope.carve`
+    Fmt(fmt::FmtArgs),
     /// Run the language server on stdin/stdout, for editors (see docs/editors.md).
     /// Example: `carvec lsp`
     Lsp(lsp::LspArgs),
@@ -102,6 +109,7 @@ pub fn main() -> ExitCode {
         Some(Command::Demos(args)) => demos::run(args),
         Some(Command::Explain(args)) => explain::run(args),
         Some(Command::Learn(args)) => learn::run(&args),
+        Some(Command::Fmt(args)) => fmt::run(args),
         Some(Command::Lsp(args)) => lsp::run(args),
         Some(Command::Preview(args)) => preview::run(args),
         Some(Command::Skills(args)) => skills::run(&args),

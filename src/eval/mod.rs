@@ -18,7 +18,7 @@ mod context;
 mod cut;
 mod expect;
 mod expr;
-mod expr_errors;
+pub(crate) mod expr_errors;
 mod header;
 mod include;
 pub mod limits;

@@ -11,14 +11,15 @@ use super::position::LineIndex;
 use super::uri::file_uri;
 use super::Analysis;
 use lsp_types::{
-    CompletionOptions, CompletionParams, CompletionResponse, DocumentSymbol, DocumentSymbolParams,
-    DocumentSymbolResponse, GotoDefinitionParams, GotoDefinitionResponse, Hover, HoverContents,
-    HoverParams, HoverProviderCapability, Location, MarkupContent, MarkupKind, OneOf,
-    PositionEncodingKind, Range, SaveOptions, SemanticTokens, SemanticTokensFullOptions,
-    SemanticTokensLegend, SemanticTokensOptions, SemanticTokensParams, SemanticTokensResult,
+    CompletionOptions, CompletionParams, CompletionResponse, DocumentFormattingParams,
+    DocumentRangeFormattingParams, DocumentSymbol, DocumentSymbolParams, DocumentSymbolResponse,
+    GotoDefinitionParams, GotoDefinitionResponse, Hover, HoverContents, HoverParams,
+    HoverProviderCapability, Location, MarkupContent, MarkupKind, OneOf, PositionEncodingKind,
+    Range, SaveOptions, SemanticTokens, SemanticTokensFullOptions, SemanticTokensLegend,
+    SemanticTokensOptions, SemanticTokensParams, SemanticTokensResult,
     SemanticTokensServerCapabilities, ServerCapabilities, TextDocumentPositionParams,
     TextDocumentSyncCapability, TextDocumentSyncKind, TextDocumentSyncOptions,
-    TextDocumentSyncSaveOptions, Uri,
+    TextDocumentSyncSaveOptions, TextEdit, Uri,
 };
 use serde_json::Value;
 
@@ -33,6 +34,8 @@ pub const TABLE: &[(&str, Handler)] = &[
     ("textDocument/documentSymbol", document_symbol),
     ("textDocument/completion", completion),
     ("textDocument/semanticTokens/full", semantic_tokens),
+    ("textDocument/formatting", formatting),
+    ("textDocument/rangeFormatting", range_formatting),
 ];
 
 /// Characters after which clients should ask for completion: `skill=`, `use "`,
@@ -154,12 +157,39 @@ fn semantic_tokens(a: &Analysis, v: Value) -> Result<Value, String> {
     }))
 }
 
+/// The formatter's edits as protocol values; `null` for a document with syntax errors.
+fn to_text_edits(
+    a: &Analysis,
+    edits: Option<Vec<features::formatting::Edit>>,
+) -> Result<Value, String> {
+    let edits = edits.map(|es| {
+        es.into_iter()
+            .map(|e| TextEdit::new(a.line_index.range(e.range), e.text))
+            .collect::<Vec<_>>()
+    });
+    to_value(edits)
+}
+
+fn formatting(a: &Analysis, v: Value) -> Result<Value, String> {
+    let _: DocumentFormattingParams = params(v)?;
+    to_text_edits(a, features::formatting::format_edits(&a.text))
+}
+
+fn range_formatting(a: &Analysis, v: Value) -> Result<Value, String> {
+    let p: DocumentRangeFormattingParams = params(v)?;
+    let (start, end) = (p.range.start.line as usize, p.range.end.line as usize);
+    let lines = start..end.max(start);
+    to_text_edits(a, features::formatting::range_edits(&a.text, lines))
+}
+
 /// What the server offers: full text sync with save notifications, UTF-16 positions,
 /// and the requests of [`TABLE`].
 pub fn capabilities() -> ServerCapabilities {
     ServerCapabilities {
         hover_provider: Some(HoverProviderCapability::Simple(true)),
         definition_provider: Some(OneOf::Left(true)),
+        document_formatting_provider: Some(OneOf::Left(true)),
+        document_range_formatting_provider: Some(OneOf::Left(true)),
         document_symbol_provider: Some(OneOf::Left(true)),
         completion_provider: Some(CompletionOptions {
             trigger_characters: Some(COMPLETION_TRIGGERS.iter().map(|c| c.to_string()).collect()),

@@ -13,6 +13,7 @@
 
 pub mod ast;
 pub mod dump;
+pub mod format;
 pub mod layout;
 pub mod lexer;
 pub mod limits;

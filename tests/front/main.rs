@@ -6,6 +6,7 @@
 
 mod eval;
 mod eval_props;
+mod format;
 mod geom_props;
 mod grammar;
 mod hostile;

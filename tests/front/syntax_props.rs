@@ -98,7 +98,7 @@ fn vocab() -> Vec<&'static str> {
         .collect()
 }
 
-fn corpus() -> Vec<String> {
+pub(crate) fn corpus() -> Vec<String> {
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
         let Ok(entries) = fs::read_dir(dir) else {
             return;
@@ -124,7 +124,7 @@ fn corpus() -> Vec<String> {
 }
 
 #[derive(Debug, Clone)]
-enum Mutation {
+pub(crate) enum Mutation {
     DeleteByte(usize),
     InsertByte(usize, u8),
     DeleteLine(usize),
@@ -133,7 +133,7 @@ enum Mutation {
     Truncate(usize),
 }
 
-fn mutation() -> impl Strategy<Value = Mutation> {
+pub(crate) fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
         any::<usize>().prop_map(Mutation::DeleteByte),
         (
@@ -148,7 +148,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
     ]
 }
 
-fn apply(text: &str, m: &Mutation) -> String {
+pub(crate) fn apply(text: &str, m: &Mutation) -> String {
     let mut bytes = text.as_bytes().to_vec();
     let mut lines: Vec<&str> = text.split('\n').collect();
     let n = lines.len().max(1);

@@ -17,6 +17,7 @@ pub mod cut_summary;
 pub mod definition;
 pub mod docs;
 pub mod facts;
+pub mod formatting;
 pub mod hover;
 pub mod index;
 pub mod patterns;
