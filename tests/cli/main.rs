@@ -11,5 +11,6 @@ mod demos;
 mod docs_links;
 mod editors;
 mod explain;
+mod fmt;
 mod hostile;
 mod preview;

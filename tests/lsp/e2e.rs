@@ -386,3 +386,72 @@ fn a_waiting_request_can_be_cancelled() {
     assert!(!c.backlog.iter().any(|v| v["id"] == 2), "{:?}", c.backlog);
     c.shut_down(4);
 }
+
+/// Applies LSP text edits (ASCII text: a character is a byte) to `text`.
+fn apply_edits(text: &str, edits: &Value) -> String {
+    let starts: Vec<usize> = std::iter::once(0)
+        .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+        .collect();
+    let at = |p: &Value| {
+        let line = p["line"].as_u64().expect("line") as usize;
+        let ch = p["character"].as_u64().expect("character") as usize;
+        starts.get(line).map_or(text.len(), |s| s + ch)
+    };
+    let mut edits: Vec<(usize, usize, String)> = edits
+        .as_array()
+        .expect("a list of edits")
+        .iter()
+        .map(|e| {
+            let r = &e["range"];
+            (
+                at(&r["start"]),
+                at(&r["end"]),
+                e["newText"].as_str().expect("text").to_string(),
+            )
+        })
+        .collect();
+    edits.sort();
+    let mut out = String::new();
+    let mut pos = 0;
+    for (s, e, t) in edits {
+        assert!(s >= pos, "overlapping edits");
+        out.push_str(&text[pos..s]);
+        out.push_str(&t);
+        pos = e;
+    }
+    out.push_str(&text[pos..]);
+    out
+}
+
+#[test]
+fn formatting_over_the_wire() {
+    const MESSY: &str =
+        "units mm\nlet   w=50mm // width\ncut line from (8,7) to (8+w,7)\n\n\n\nlet h=2mm\n";
+    let mut c = Client::start(&["--motion-check", "off"]);
+    let caps = c.initialize(1);
+    assert_eq!(caps["documentFormattingProvider"], true, "{caps}");
+    assert_eq!(caps["documentRangeFormattingProvider"], true, "{caps}");
+    open(&mut c, URI, MESSY);
+    let doc = json!({"uri": URI});
+    let options = json!({"tabSize": 2, "insertSpaces": true});
+    c.send(json!({"id": 20, "method": "textDocument/formatting", "params": {"textDocument": doc, "options": options}}));
+    let range = json!({"start": {"line": 2, "character": 0}, "end": {"line": 2, "character": 5}});
+    c.send(json!({"id": 21, "method": "textDocument/rangeFormatting", "params": {"textDocument": doc, "range": range, "options": options}}));
+    let whole = c.expect("formatting", |v| v["id"] == 20);
+    let want = carvec::syntax::format::format(MESSY).expect("parses");
+    assert_eq!(apply_edits(MESSY, &whole["result"]), want, "{whole}");
+    let part = c.expect("range formatting", |v| v["id"] == 21);
+    assert_eq!(
+        apply_edits(MESSY, &part["result"]),
+        "units mm\nlet   w=50mm // width\ncut line from (8, 7) to (8 + w, 7)\n\n\n\nlet h=2mm\n",
+        "{part}"
+    );
+    // A document with a syntax error is not formatted.
+    c.send(json!({"method": "textDocument/didChange", "params": {
+        "textDocument": {"uri": URI, "version": 2},
+        "contentChanges": [{"text": "let w = (\n"}]}}));
+    c.send(json!({"id": 22, "method": "textDocument/formatting", "params": {"textDocument": doc, "options": options}}));
+    let refused = c.expect("formatting of a broken document", |v| v["id"] == 22);
+    assert_eq!(refused["result"], Value::Null, "{refused}");
+    c.shut_down(3);
+}
