@@ -1,4 +1,5 @@
-//! Front-end speed: lexing, parsing and evaluating a generated 5,000-line carve program.
+//! Front-end speed: lexing, parsing, evaluating and formatting (`carvec fmt`) a
+//! generated 5,000-line carve program.
 //!
 //! Run with `cargo bench --bench frontend`; the figures go in `docs/performance.md`.
 //! The program mixes every kind of statement a real file has (header, lets,
@@ -66,6 +67,12 @@ fn bench(c: &mut Criterion) {
             let ev = carvec::eval::evaluate_source("bench.carve", black_box(&text), None);
             assert!(!ev.has_errors(), "{:?}", ev.diagnostics.first());
             ev.drawing.map_or(0, |d| d.cuts.len())
+        })
+    });
+    group.bench_function("format_5000_lines", |b| {
+        b.iter(|| {
+            let out = carvec::syntax::format::format(black_box(&text)).expect("parses");
+            out.len()
         })
     });
     group.finish();
