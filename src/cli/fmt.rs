@@ -5,8 +5,8 @@
 //! new one, never half of one; the file keeps its permissions). A file that is already
 //! formatted is not touched. A file with syntax errors is never formatted: its
 //! diagnostics are printed and the exit code is 1. `--check` writes nothing and lists
-//! the files that would change (exit 1 if any). `-` formats standard input to standard
-//! output. The style is in `docs/language/formatting.md`.
+//! the files that would change (exit 1 if any), or with `--diff` a unified diff of the
+//! changes. `-` formats standard input to standard output. The style is in `docs/language/formatting.md`.
 
 use super::check::{print_diagnostic_list, print_stdout, MessageFormat};
 use crate::input::{read_bounded, MAX_SOURCE_BYTES};
@@ -28,6 +28,9 @@ pub struct FmtArgs {
     /// and exit with 1 if there is any.
     #[arg(long)]
     pub check: bool,
+    /// With `--check`, print what would change as a unified diff instead of the names.
+    #[arg(long, requires = "check")]
+    pub diff: bool,
 }
 
 /// What happened to one file.
@@ -46,7 +49,7 @@ pub fn run(args: FmtArgs) -> ExitCode {
     let mut errors = false;
     let mut io_errors = false;
     for file in &args.files {
-        match one(file, args.check) {
+        match one(file, &args) {
             Outcome::Unchanged => {}
             Outcome::Changed => changed = true,
             Outcome::Failed { usage } => {
@@ -64,7 +67,7 @@ pub fn run(args: FmtArgs) -> ExitCode {
     }
 }
 
-fn one(file: &Path, check: bool) -> Outcome {
+fn one(file: &Path, args: &FmtArgs) -> Outcome {
     let stdin = file.as_os_str() == "-";
     let name = if stdin {
         "<stdin>".to_string()
@@ -116,8 +119,12 @@ fn one(file: &Path, check: bool) -> Outcome {
         }
     };
     let changed = formatted != text;
-    if check {
-        if changed {
+    if args.check {
+        if changed && args.diff {
+            let diff = similar::TextDiff::from_lines(&text, &formatted);
+            let unified = diff.unified_diff().header(&name, &name).to_string();
+            print_stdout(&unified);
+        } else if changed {
             print_stdout(&format!("{name}\n"));
         }
     } else if stdin {

@@ -108,21 +108,16 @@ impl Printer<'_> {
 
     /// The position of the first token inside the leading `(`s of `span`.
     fn first_token_after_parens(&self, span: Span) -> Option<u32> {
-        let c = self.trivia.comments.iter();
-        let mut pos = span.start as usize;
+        let comments = &self.trivia.comments;
         let bytes = self.src.as_bytes();
-        'scan: while pos < span.end as usize {
+        let mut pos = span.start as usize;
+        while pos < span.end as usize {
             match bytes[pos] {
                 b'(' | b' ' | b'\t' | b'\r' | b'\n' => pos += 1,
-                _ => {
-                    for k in c.clone() {
-                        if k.start as usize == pos {
-                            pos = k.end as usize;
-                            continue 'scan;
-                        }
-                    }
-                    break;
-                }
+                _ => match comments.binary_search_by_key(&(pos as u32), |c| c.start) {
+                    Ok(k) => pos = comments[k].end as usize,
+                    Err(_) => break,
+                },
             }
         }
         Some(pos as u32)
