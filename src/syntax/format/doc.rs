@@ -16,13 +16,12 @@
 //! has no way for a trailing comment to break its group without a newline of its own,
 //! and no column-keeping text.
 
-use std::rc::Rc;
-
 /// A document to lay out.
 #[derive(Debug, Clone)]
-pub enum Doc {
-    /// Text without newlines.
-    Text(Rc<str>),
+pub enum Doc<'a> {
+    /// Text without newlines (borrowed from the source, the AST or a constant: building
+    /// a document allocates no strings).
+    Text(&'a str),
     /// A soft line: `flat` when its group is flat, a newline and indentation otherwise.
     Line(&'static str),
     /// A newline, always; breaks every enclosing group.
@@ -30,76 +29,76 @@ pub enum Doc {
     /// Prints nothing; breaks every enclosing group.
     BreakParent,
     /// `broken` when the enclosing group is broken, `flat` otherwise.
-    IfBreak(Rc<Doc>, Rc<Doc>),
+    IfBreak(Box<(Doc<'a>, Doc<'a>)>),
     /// The inner document with its line breaks indented by this much more.
-    Nest(usize, Rc<Doc>),
+    Nest(usize, Box<Doc<'a>>),
     /// A group (the flag: it contains a hard break, so it never prints flat).
-    Group(Rc<Doc>, bool),
+    Group(Box<Doc<'a>>, bool),
     /// A group that breaks only for a hard break inside it, never for the width.
-    Tight(Rc<Doc>, bool),
+    Tight(Box<Doc<'a>>, bool),
     /// Documents in sequence (the flag: one of them contains a hard break).
-    Concat(Rc<[Doc]>, bool),
+    Concat(Vec<Doc<'a>>, bool),
     /// A trailing comment: padded to `column` when the line is shorter, else after one
     /// space.
-    Trailing(Rc<str>, usize),
+    Trailing(&'a str, usize),
 }
 
 /// The empty document.
-pub fn nil() -> Doc {
-    Doc::Concat(Rc::from(Vec::new()), false)
+pub fn nil<'a>() -> Doc<'a> {
+    Doc::Concat(Vec::new(), false)
 }
 
 /// Text (no newlines).
-pub fn text(s: impl Into<Rc<str>>) -> Doc {
-    Doc::Text(s.into())
+pub fn text(s: &str) -> Doc<'_> {
+    Doc::Text(s)
 }
 
 /// A soft line that is a space when flat.
-pub fn line() -> Doc {
+pub fn line<'a>() -> Doc<'a> {
     Doc::Line(" ")
 }
 
 /// A soft line that is nothing when flat.
-pub fn softline() -> Doc {
+pub fn softline<'a>() -> Doc<'a> {
     Doc::Line("")
 }
 
 /// `broken` when the enclosing group breaks, `flat` when it does not.
-pub fn if_break(broken: Doc, flat: Doc) -> Doc {
-    Doc::IfBreak(Rc::new(broken), Rc::new(flat))
+pub fn if_break<'a>(broken: Doc<'a>, flat: Doc<'a>) -> Doc<'a> {
+    Doc::IfBreak(Box::new((broken, flat)))
 }
 
 /// Indents the line breaks inside `d` by `by` columns.
-pub fn nest(by: usize, d: Doc) -> Doc {
-    Doc::Nest(by, Rc::new(d))
+pub fn nest(by: usize, d: Doc<'_>) -> Doc<'_> {
+    Doc::Nest(by, Box::new(d))
 }
 
 /// A group: flat if it fits.
-pub fn group(d: Doc) -> Doc {
+pub fn group(d: Doc<'_>) -> Doc<'_> {
     let hard = d.is_hard();
-    Doc::Group(Rc::new(d), hard)
+    Doc::Group(Box::new(d), hard)
 }
 
 /// A group that prints flat however long, unless it holds a hard break.
-pub fn tight(d: Doc) -> Doc {
+pub fn tight(d: Doc<'_>) -> Doc<'_> {
     let hard = d.is_hard();
-    Doc::Tight(Rc::new(d), hard)
+    Doc::Tight(Box::new(d), hard)
 }
 
 /// The documents in sequence.
-pub fn concat(docs: Vec<Doc>) -> Doc {
+pub fn concat(docs: Vec<Doc<'_>>) -> Doc<'_> {
     let hard = docs.iter().any(Doc::is_hard);
-    Doc::Concat(Rc::from(docs), hard)
+    Doc::Concat(docs, hard)
 }
 
-impl Doc {
+impl Doc<'_> {
     /// True when the document contains a hard break: its groups cannot print flat.
     fn is_hard(&self) -> bool {
         match self {
             Doc::Hard | Doc::BreakParent => true,
             Doc::Group(_, h) | Doc::Tight(_, h) | Doc::Concat(_, h) => *h,
             Doc::Nest(_, d) => d.is_hard(),
-            Doc::IfBreak(b, f) => b.is_hard() || f.is_hard(),
+            Doc::IfBreak(bf) => bf.0.is_hard() || bf.1.is_hard(),
             Doc::Text(_) | Doc::Line(_) | Doc::Trailing(..) => false,
         }
     }
@@ -112,13 +111,13 @@ enum Mode {
 }
 
 /// Lays `doc` out in `width` columns. Lines carry no trailing spaces.
-pub fn render(doc: &Doc, width: usize) -> String {
+pub fn render(doc: &Doc<'_>, width: usize) -> String {
     let mut out = String::new();
     let mut col = 0usize;
     // Indentation owed to the current line: written before its first text only, so
     // that empty lines stay empty.
     let mut pending: Option<usize> = None;
-    let mut stack: Vec<(usize, Mode, &Doc)> = vec![(0, Mode::Break, doc)];
+    let mut stack: Vec<(usize, Mode, &Doc<'_>)> = vec![(0, Mode::Break, doc)];
     while let Some((ind, mode, d)) = stack.pop() {
         match d {
             Doc::Text(s) => {
@@ -127,7 +126,7 @@ pub fn render(doc: &Doc, width: usize) -> String {
                     col = n;
                 }
                 out.push_str(s);
-                col += s.chars().count();
+                col += width_of(s);
             }
             Doc::Trailing(s, column) => {
                 if let Some(n) = pending.take() {
@@ -137,7 +136,7 @@ pub fn render(doc: &Doc, width: usize) -> String {
                 let pad = if col < *column { column - col } else { 1 };
                 push_spaces(&mut out, pad);
                 out.push_str(s);
-                col += pad + s.chars().count();
+                col += pad + width_of(s);
             }
             Doc::Line(flat) if mode == Mode::Flat => {
                 out.push_str(flat);
@@ -149,7 +148,9 @@ pub fn render(doc: &Doc, width: usize) -> String {
                 pending = Some(ind);
             }
             Doc::BreakParent => {}
-            Doc::IfBreak(b, f) => stack.push((ind, mode, if mode == Mode::Break { b } else { f })),
+            Doc::IfBreak(bf) => {
+                stack.push((ind, mode, if mode == Mode::Break { &bf.0 } else { &bf.1 }))
+            }
             Doc::Nest(by, inner) => stack.push((ind + by, mode, inner)),
             Doc::Concat(parts, _) => {
                 for p in parts.iter().rev() {
@@ -175,15 +176,24 @@ pub fn render(doc: &Doc, width: usize) -> String {
     out
 }
 
+/// Columns of `s`: one per character (bytes for ASCII, the common case).
+fn width_of(s: &str) -> usize {
+    if s.is_ascii() {
+        s.len()
+    } else {
+        s.chars().count()
+    }
+}
+
 fn push_spaces(out: &mut String, n: usize) {
     out.extend(std::iter::repeat_n(' ', n));
 }
 
 /// True when `first`, flat, and what follows it on the stack up to the next line break
 /// take no more than `room` columns.
-fn fits(first: &Doc, room: usize, rest: &[(usize, Mode, &Doc)]) -> bool {
+fn fits(first: &Doc<'_>, room: usize, rest: &[(usize, Mode, &Doc<'_>)]) -> bool {
     let mut left = room as isize;
-    let mut todo: Vec<(Mode, &Doc)> = vec![(Mode::Flat, first)];
+    let mut todo: Vec<(Mode, &Doc<'_>)> = vec![(Mode::Flat, first)];
     let mut rest = rest.iter().rev();
     loop {
         let (mode, d) = match todo.pop() {
@@ -194,7 +204,7 @@ fn fits(first: &Doc, room: usize, rest: &[(usize, Mode, &Doc)]) -> bool {
             },
         };
         match d {
-            Doc::Text(s) => left -= s.chars().count() as isize,
+            Doc::Text(s) => left -= width_of(s) as isize,
             // A comment at the end of the line may run past the width.
             Doc::Trailing(..) => {}
             Doc::Line(flat) => match mode {
@@ -203,7 +213,7 @@ fn fits(first: &Doc, room: usize, rest: &[(usize, Mode, &Doc)]) -> bool {
             },
             Doc::Hard => return mode == Mode::Break,
             Doc::BreakParent => {}
-            Doc::IfBreak(b, f) => todo.push((mode, if mode == Mode::Break { b } else { f })),
+            Doc::IfBreak(bf) => todo.push((mode, if mode == Mode::Break { &bf.0 } else { &bf.1 })),
             Doc::Nest(_, inner) => todo.push((mode, inner)),
             Doc::Concat(parts, _) => {
                 for p in parts.iter().rev() {
@@ -229,14 +239,14 @@ fn fits(first: &Doc, room: usize, rest: &[(usize, Mode, &Doc)]) -> bool {
 mod tests {
     use super::*;
 
-    fn list(items: &[&str]) -> Doc {
+    fn list<'a>(items: &[&'a str]) -> Doc<'a> {
         let mut parts = vec![text("("), softline()];
         for (i, it) in items.iter().enumerate() {
             if i > 0 {
                 parts.push(text(","));
                 parts.push(line());
             }
-            parts.push(text(*it));
+            parts.push(text(it));
         }
         parts.push(if_break(text(","), nil()));
         let inner = nest(2, concat(parts));
@@ -264,9 +274,9 @@ mod tests {
 
     #[test]
     fn a_trailing_comment_keeps_its_column_or_follows_after_a_space() {
-        let d = concat(vec![text("ab"), Doc::Trailing("// c".into(), 6)]);
+        let d = concat(vec![text("ab"), Doc::Trailing("// c", 6)]);
         assert_eq!(render(&d, 80), "ab    // c");
-        let d = concat(vec![text("abcdefgh"), Doc::Trailing("// c".into(), 6)]);
+        let d = concat(vec![text("abcdefgh"), Doc::Trailing("// c", 6)]);
         assert_eq!(render(&d, 80), "abcdefgh // c");
     }
 

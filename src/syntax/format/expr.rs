@@ -29,10 +29,10 @@ fn precedence(e: &ExprKind) -> u8 {
     }
 }
 
-impl Printer<'_> {
+impl<'s> Printer<'s> {
     /// The comments before `pos`, inside an expression: `/* */` ones followed by a
     /// space, `//` ones by a line break (inside brackets, where a newline is free).
-    pub(super) fn inline_comments(&mut self, pos: u32) -> Doc {
+    pub(super) fn inline_comments(&mut self, pos: u32) -> Doc<'s> {
         let mut parts = Vec::new();
         while let Some(c) = self.comment_before(pos) {
             let d = self.take(&c);
@@ -48,7 +48,7 @@ impl Printer<'_> {
     }
 
     /// The literal token starting at or after `pos`, as written.
-    pub(super) fn literal(&self, pos: u32) -> Doc {
+    pub(super) fn literal(&self, pos: u32) -> Doc<'s> {
         let lits = &self.trivia.literals;
         let i = lits.partition_point(|&(s, _)| s < pos);
         match lits.get(i) {
@@ -58,12 +58,12 @@ impl Printer<'_> {
     }
 
     /// An expression, with the comments before it.
-    pub(super) fn expr(&mut self, e: &Expr) -> Doc {
+    pub(super) fn expr(&mut self, e: &'s Expr) -> Doc<'s> {
         self.expr_in(e, 0)
     }
 
     /// An expression in a place that needs binding power `min`.
-    fn expr_in(&mut self, e: &Expr, min: u8) -> Doc {
+    fn expr_in(&mut self, e: &'s Expr, min: u8) -> Doc<'s> {
         let lead = self.inline_comments(e.span.start);
         let inner = self.inner_start(e);
         let parens = precedence(&e.node) < min || inner.is_some_and(|s| s > e.span.start);
@@ -87,7 +87,7 @@ impl Printer<'_> {
     /// Where the expression proper starts: its span includes the parentheses written
     /// around it, so a span that starts before its first token means `( )` (None when
     /// that cannot be told, for points, which print their own).
-    fn inner_start(&self, e: &Expr) -> Option<u32> {
+    fn inner_start(&self, e: &'s Expr) -> Option<u32> {
         let first = match &e.node {
             ExprKind::Binary { lhs, .. } => lhs.span.start,
             ExprKind::Unary { op, .. } => op.span.start,
@@ -124,7 +124,7 @@ impl Printer<'_> {
     }
 
     /// The expression without its own parentheses.
-    fn bare(&mut self, e: &Expr) -> Doc {
+    fn bare(&mut self, e: &'s Expr) -> Doc<'s> {
         match &e.node {
             ExprKind::Number { .. } | ExprKind::Str(_) => self.literal(e.span.start),
             ExprKind::Bool(b) => text(if *b { "true" } else { "false" }),
@@ -175,7 +175,7 @@ impl Printer<'_> {
     }
 
     /// `name=value`.
-    pub(super) fn named(&mut self, a: &NamedArg) -> Doc {
+    pub(super) fn named(&mut self, a: &'s NamedArg) -> Doc<'s> {
         concat(vec![
             self.inline_comments(a.name.span.start),
             text(a.name.node.as_str()),
@@ -185,7 +185,7 @@ impl Printer<'_> {
     }
 
     /// A pattern call's arguments, positional and named.
-    pub(super) fn call_args(&mut self, args: &[CallArg], open: u32, close: u32) -> Doc {
+    pub(super) fn call_args(&mut self, args: &'s [CallArg], open: u32, close: u32) -> Doc<'s> {
         self.seq(("(", ")"), args, Shape::new(open, close), |p, a| match a {
             CallArg::Positional(e) => p.expr(e),
             CallArg::Named(n) => p.named(n),
@@ -198,10 +198,10 @@ impl Printer<'_> {
     pub(super) fn seq<T: Spanned>(
         &mut self,
         (open, close_text): (&'static str, &'static str),
-        items: &[T],
+        items: &'s [T],
         shape: Shape,
-        mut print: impl FnMut(&mut Self, &T) -> Doc,
-    ) -> Doc {
+        mut print: impl FnMut(&mut Self, &'s T) -> Doc<'s>,
+    ) -> Doc<'s> {
         let close = shape.close;
         if items.is_empty() {
             let inside = self.inline_comments(close);

@@ -39,7 +39,7 @@ impl<'s> Printer<'s> {
     }
 
     /// Takes the next comment (after [`Self::comment_before`] said there is one).
-    pub(super) fn take(&mut self, c: &Comment) -> Doc {
+    pub(super) fn take(&mut self, c: &Comment) -> Doc<'s> {
         self.next += 1;
         text(self.slice(c.start, c.end))
     }
@@ -52,7 +52,7 @@ impl<'s> Printer<'s> {
     }
 
     /// A trailing comment: at its column for `//`, after a space for `/* */`.
-    pub(super) fn take_trailing(&mut self, c: &Comment) -> Doc {
+    pub(super) fn take_trailing(&mut self, c: &Comment) -> Doc<'s> {
         let t = self.take(c);
         match t {
             Doc::Text(s) if c.line => concat(vec![Doc::Trailing(s, c.column), Doc::BreakParent]),
@@ -66,7 +66,7 @@ impl<'s> Printer<'s> {
     }
 
     /// The whole file.
-    pub(super) fn program(&mut self, p: &Program) -> Doc {
+    pub(super) fn program(&mut self, p: &'s Program) -> Doc<'s> {
         let (head, body) = self.stmts(&p.items, 0, self.src.len() as u32);
         let mut parts = head;
         if !matches!(&body, Doc::Concat(v, _) if v.is_empty()) {
@@ -78,24 +78,25 @@ impl<'s> Printer<'s> {
 
     /// Statements and the comments among them, from `open` (after a `{`) to `close`
     /// (its `}`): the comments on the line of the `{`, then the lines.
-    fn stmts(&mut self, stmts: &[Stmt], open: u32, close: u32) -> (Vec<Doc>, Doc) {
+    fn stmts(&mut self, stmts: &'s [Stmt], open: u32, close: u32) -> (Vec<Doc<'s>>, Doc<'s>) {
         let mut head = Vec::new();
         if open > 0 {
             while let Some(c) = self.trailing_before(open, close) {
                 head.push(self.take_trailing(&c));
             }
         }
-        let mut lines: Vec<Doc> = Vec::new();
+        let mut lines: Vec<Doc<'s>> = Vec::new();
         let mut prev: Option<u32> = None;
-        let own_line = |me: &Self, lines: &mut Vec<Doc>, prev: Option<u32>, start: u32, d: Doc| {
-            if let Some(p) = prev {
-                lines.push(Doc::Hard);
-                if me.blank_between(p, start) {
+        let own_line =
+            |me: &Self, lines: &mut Vec<Doc<'s>>, prev: Option<u32>, start: u32, d: Doc<'s>| {
+                if let Some(p) = prev {
                     lines.push(Doc::Hard);
+                    if me.blank_between(p, start) {
+                        lines.push(Doc::Hard);
+                    }
                 }
-            }
-            lines.push(d);
-        };
+                lines.push(d);
+            };
         for s in stmts {
             while let Some(c) = self.comment_before(s.span.start) {
                 let d = self.take(&c);
@@ -129,14 +130,14 @@ impl<'s> Printer<'s> {
     }
 
     /// `parts`, a space and `body`.
-    fn then_block(&mut self, mut parts: Vec<Doc>, body: &Block) -> Doc {
+    fn then_block(&mut self, mut parts: Vec<Doc<'s>>, body: &'s Block) -> Doc<'s> {
         parts.push(text(" "));
         parts.push(self.block(body));
         concat(parts)
     }
 
     /// `{ ... }`, broken over lines; `{}` when empty.
-    fn block(&mut self, b: &Block) -> Doc {
+    fn block(&mut self, b: &'s Block) -> Doc<'s> {
         let (mut parts, body) = self.stmts(&b.stmts, b.span.start + 1, b.span.end - 1);
         let empty = matches!(&body, Doc::Concat(v, _) if v.is_empty());
         if parts.is_empty() && empty {
@@ -151,7 +152,7 @@ impl<'s> Printer<'s> {
         concat(parts)
     }
 
-    fn stmt(&mut self, s: &Stmt) -> Doc {
+    fn stmt(&mut self, s: &'s Stmt) -> Doc<'s> {
         match &s.node {
             StmtKind::Units(u) => concat(vec![
                 text("units "),
@@ -298,7 +299,7 @@ impl<'s> Printer<'s> {
     }
 
     /// `k=v` pairs on one line (a newline would end the statement).
-    fn named_list(&mut self, args: &[NamedArg], sep: &'static str) -> Doc {
+    fn named_list(&mut self, args: &'s [NamedArg], sep: &'static str) -> Doc<'s> {
         let mut parts = Vec::new();
         for (i, a) in args.iter().enumerate() {
             if i > 0 {
@@ -309,7 +310,7 @@ impl<'s> Printer<'s> {
         concat(parts)
     }
 
-    fn transform(&mut self, t: &Transform) -> Vec<Doc> {
+    fn transform(&mut self, t: &'s Transform) -> Vec<Doc<'s>> {
         let (word, first, about) = match t {
             Transform::Translate(e) => ("translate ", e, None),
             Transform::Rotate { angle, about } => ("rotate ", angle, about.as_ref()),
@@ -324,7 +325,7 @@ impl<'s> Printer<'s> {
         parts
     }
 
-    fn geometry(&mut self, g: &Geometry) -> Vec<Doc> {
+    fn geometry(&mut self, g: &'s Geometry) -> Vec<Doc<'s>> {
         let dir = |d: Direction| text(if d == Direction::Cw { " cw" } else { " ccw" });
         match g {
             Geometry::Line { from, to } => vec![
