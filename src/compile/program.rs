@@ -141,6 +141,7 @@ pub fn adapt_range(
                     cut.span,
                     format!("unknown skill `{name}`"),
                 )
+                .with_primary_label("this cut asks for a skill the library does not have")
                 .with_note(format!("the library's skills: {}", names.join(", ")));
                 if let Some(s) = did_you_mean(&name, names.iter().copied()) {
                     d = d.with_help(format!("did you mean `{s}`?"));

@@ -227,10 +227,29 @@ pub fn did_you_mean<'a>(
         .into_iter()
         .filter(|c| c.len() <= MAX_SUGGESTED_LEN)
     {
-        let score = strsim::jaro_winkler(name, c);
+        let mut score = strsim::jaro_winkler(name, c);
+        // Two letters swapped (`fro` for `for`) score low on Jaro-Winkler in short
+        // words: one edit (an optimal-string-alignment transposition) counts as close.
+        if score <= 0.8 && name.len() >= 3 && strsim::osa_distance(name, c) == 1 {
+            score = 0.81;
+        }
         if score > 0.8 && best.is_none_or(|(_, s)| score > s) {
             best = Some((c, score));
         }
     }
     best.map(|(c, _)| c)
+}
+
+/// Every candidate close to `name` ([`did_you_mean`]'s test), best first: for help
+/// that names two (`cw` or `ccw` for `cww`).
+pub fn all_close<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Vec<&'a str> {
+    let mut close: Vec<(&str, f64)> = candidates
+        .into_iter()
+        .filter_map(|c| {
+            let one = did_you_mean(name, [c])?;
+            Some((one, strsim::jaro_winkler(name, one)))
+        })
+        .collect();
+    close.sort_by(|a, b| b.1.total_cmp(&a.1));
+    close.into_iter().map(|(c, _)| c).collect()
 }

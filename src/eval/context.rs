@@ -103,6 +103,9 @@ pub struct Ctx {
     pub used_at: Vec<(FileId, Span)>,
     /// The binding log, when the caller asked for one (the language server).
     pub record: Option<super::record::Bindings>,
+    /// Names last bound by `let` to a number written without a unit, with the span of
+    /// that number: a mistake of dimension at a use is fixed there (`let a = 30deg`).
+    pub unitless_lets: HashMap<String, Span>,
 }
 
 impl Ctx {
@@ -130,6 +133,7 @@ impl Ctx {
             loading: Vec::new(),
             used_at: Vec::new(),
             record: None,
+            unitless_lets: HashMap::new(),
         }
     }
 

@@ -9,7 +9,7 @@ use super::context::{Ctx, R};
 use super::value::{fmt_float, fmt_value, with_article, Number, Value};
 use crate::diag::{codes, Diagnostic};
 use crate::span::Span;
-use crate::syntax::ast::Expr;
+use crate::syntax::ast::{Expr, ExprKind};
 use crate::units::Dim;
 
 /// An example unit for a dimension, for help texts.
@@ -59,10 +59,35 @@ impl Ctx {
         }
         let n = self.expect_number(e)?;
         if n.dim == dim {
-            Ok(n.value)
-        } else {
-            Err(self.wrong_dim(n, dim, e.span))
+            return Ok(n.value);
         }
+        // A name bound to a plain number: the unit belongs where it was bound.
+        if let (ExprKind::Var(name), true) = (&e.node, n.dim.is_none()) {
+            if let (Some(at), Some(u)) = (
+                self.unitless_lets.get(name).copied(),
+                example_unit(dim, self.units),
+            ) {
+                let d = Diagnostic::error(
+                    codes::WRONG_DIMENSION,
+                    e.span,
+                    format!(
+                        "expected {}, found a plain number",
+                        with_article(&dim.to_string())
+                    ),
+                )
+                .with_primary_label(format!(
+                    "`{name}` is {}",
+                    super::value::fmt_number(n, self.units)
+                ))
+                .with_label(at, format!("`{name}` is bound here without a unit"))
+                .with_help(format!(
+                    "write the unit where `{name}` is bound: `let {name} = {}{u}`",
+                    fmt_float(n.value)
+                ));
+                return Err(self.report(d));
+            }
+        }
+        Err(self.wrong_dim(n, dim, e.span))
     }
 
     /// Evaluates an angle in radians.

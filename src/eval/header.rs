@@ -255,6 +255,7 @@ impl Ctx {
         let mut cuts = Vec::with_capacity(pending.len());
         for c in pending {
             self.check_given(&c.given, limits);
+            self.check_skill(&set, &c.given);
             cuts.push(Cut {
                 curve: c.curve,
                 overrides: resolve(&set, &c.given),
@@ -457,6 +458,36 @@ impl Ctx {
                 self.over_limit("this speed", a, b, "max_speed", speed_span, s);
             }
         }
+    }
+}
+
+impl Ctx {
+    /// A `skill=` of a cut that the built-in library lacks is E0701 here, at the name,
+    /// so the front end (`check --front-end`, the editor) sees it. A library file is
+    /// only read by the compile, which reports it there.
+    fn check_skill(&mut self, set: &GivenOverrides, own: &GivenOverrides) {
+        let Some((name, span)) = own.skill.clone().or(set.skill.clone()) else {
+            return;
+        };
+        if self.header.skills.is_some() {
+            return;
+        }
+        let lib = crate::library::builtin::builtin();
+        let names: Vec<&str> = lib.components.iter().map(|c| c.name.as_str()).collect();
+        if names.contains(&name.as_str()) {
+            return;
+        }
+        let mut d = Diagnostic::error(
+            codes::UNKNOWN_SKILL,
+            span,
+            format!("unknown skill `{name}`"),
+        )
+        .with_primary_label("no skill of the built-in library has this name")
+        .with_note(format!("the library's skills: {}", names.join(", ")));
+        if let Some(s) = crate::diag::did_you_mean(&name, names.iter().copied()) {
+            d = d.with_help(format!("did you mean `{s}`?"));
+        }
+        self.report(d);
     }
 }
 

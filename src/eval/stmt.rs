@@ -12,7 +12,7 @@ use super::value::{fmt_number, Number, Value};
 use crate::diag::{codes, Diagnostic};
 use crate::geom::{Affine2, P2};
 use crate::span::Spanned;
-use crate::syntax::ast::{Block, Expr, Stmt, StmtKind, Transform};
+use crate::syntax::ast::{Block, Expr, ExprKind, Stmt, StmtKind, Transform};
 use crate::units::Dim;
 
 impl Ctx {
@@ -82,6 +82,11 @@ impl Ctx {
                 Err(self.report(d))
             }
             StmtKind::Let { name, value } => {
+                if let ExprKind::Number { unit: None, .. } = &value.node {
+                    self.unitless_lets.insert(name.node.clone(), value.span);
+                } else {
+                    self.unitless_lets.remove(&name.node);
+                }
                 let v = self.eval(value);
                 if let Err(Stop::Abort) = v {
                     return Err(Stop::Abort);

@@ -16,7 +16,6 @@ use super::lexer::{LexError, Token};
 use crate::diag::{codes, Diagnostic, Kept};
 use crate::span::{FileId, Span};
 use crate::units::Unit;
-use logos::Logos;
 
 /// Tokens ready for the parser, and the diagnostics found on the way.
 pub struct Tokens<'s> {
@@ -32,7 +31,7 @@ pub fn tokenize(file: FileId, text: &str) -> Tokens<'_> {
     // About one token per four bytes in real programs; sizing up front avoids the
     // repeated reallocation (and page faults) of a growing vector.
     let mut raw = Vec::with_capacity(text.len() / 4 + 16);
-    for (tok, range) in Token::lexer(text).spanned() {
+    for (tok, range) in super::lexer::lexer(text).spanned() {
         let span = Span::new(file, range.clone());
         match tok {
             Ok(Token::BlockComment) => {}
@@ -41,23 +40,89 @@ pub fn tokenize(file: FileId, text: &str) -> Tokens<'_> {
                 raw.push((Token::Error, span));
             }
             Ok(t) => raw.push((t, span)),
+            // `name: value` for `name=value`: one message, read as `=`.
+            Err(LexError::Unexpected)
+                if &text[range.clone()] == ":"
+                    && matches!(raw.last(), Some((Token::Ident(_), _))) =>
+            {
+                let name = match raw.last() {
+                    Some((Token::Ident(n), _)) => n.to_string(),
+                    _ => unreachable!("matched above"),
+                };
+                diagnostics.push(colon_for_equals(&name, span));
+                raw.push((Token::Assign, span));
+            }
             Err(e) => {
                 diagnostics.push(lex_error(e, span, &text[range]));
                 raw.push((Token::Error, span));
             }
         }
     }
+    join_spaced_units(&mut raw, text, &mut diagnostics);
     let eof = Span::new(file, text.len()..text.len());
     let mut pass = Pass {
         out: Vec::with_capacity(raw.len()),
         stack: Vec::new(),
         diagnostics,
         eof,
+        text,
+        misfit: None,
     };
     pass.run(raw);
     Tokens {
         tokens: pass.out,
         diagnostics: pass.diagnostics.finish(),
+    }
+}
+
+/// E0105 for `name:` where `name=` was meant.
+fn colon_for_equals(name: &str, span: Span) -> Diagnostic {
+    Diagnostic::error(
+        codes::MISSING_EQUALS,
+        span,
+        "expected `=`, found `:`".to_string(),
+    )
+    .with_primary_label("settings and overrides take `=`")
+    .with_help(format!("write `{name}=` followed by the value"))
+}
+
+/// A number, blanks and a unit name (`40 mm`): one E0101 that names the unit, and the
+/// two read as the one number `40mm` (the parser would say "expected `)`"). Not before
+/// `=` (a named argument `m=...` after a number).
+fn join_spaced_units<'s>(raw: &mut Vec<(Token<'s>, Span)>, text: &str, diagnostics: &mut Kept) {
+    let mut joined = false;
+    for i in 0..raw.len().saturating_sub(1) {
+        let unit = match (&raw[i].0, &raw[i + 1].0) {
+            (Token::Number(n), Token::Ident(w)) if n.unit.is_none() => Unit::parse(w),
+            _ => None,
+        };
+        let Some(u) = unit else { continue };
+        let (num, word) = (raw[i].1, raw[i + 1].1);
+        let gap = &text[num.end as usize..word.start as usize];
+        let named = matches!(raw.get(i + 2), Some((Token::Assign, _)));
+        if named || gap.is_empty() || !gap.chars().all(|c| c == ' ' || c == '\t') {
+            continue;
+        }
+        let number = &text[num.range()];
+        diagnostics.push(
+            Diagnostic::error(
+                codes::INVALID_TOKEN,
+                num.to(word),
+                format!("a space between the number `{number}` and its unit `{u}`"),
+            )
+            .with_primary_label("a unit is written right after its number")
+            .with_help(format!("write `{number}{u}`")),
+        );
+        if let Token::Number(n) = &mut raw[i].0 {
+            n.unit = Some(u);
+        }
+        raw[i].1 = num.to(word);
+        // The unit's token is dropped below (a comment token never reaches the parser).
+        raw[i + 1].0 = Token::BlockComment;
+        joined = true;
+    }
+    if joined {
+        raw.retain(|(t, _)| *t != Token::BlockComment);
     }
 }
 
@@ -115,6 +180,20 @@ struct Pass<'s> {
     stack: Vec<(Token<'s>, Span)>,
     diagnostics: Kept,
     eof: Span,
+    /// The source, for the indentation of lines.
+    text: &'s str,
+    /// The first `}` that closed a `{` of a deeper-indented line, with that `{`: where
+    /// a `}` is likely missing when one is left open at the end.
+    misfit: Option<(Span, Span)>,
+}
+
+/// The indentation (leading blanks) of the line holding byte `at`, and whether only
+/// blanks come before `at` on it.
+fn indent_at(text: &str, at: usize) -> (usize, bool) {
+    let start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let line = &text[start..at];
+    let blanks = line.len() - line.trim_start_matches([' ', '\t']).len();
+    (blanks, blanks == line.len())
 }
 
 /// Hard keywords that can only start a statement: seeing one at the start of a line
@@ -272,7 +351,12 @@ impl<'s> Pass<'s> {
                 }
                 Token::RBrace => {
                     self.close_parens();
-                    if self.stack.pop().is_some() {
+                    if let Some((_, open)) = self.stack.pop() {
+                        let (close_indent, first) = indent_at(self.text, span.start as usize);
+                        let (open_indent, _) = indent_at(self.text, open.start as usize);
+                        if first && close_indent < open_indent && self.misfit.is_none() {
+                            self.misfit = Some((span, open));
+                        }
                         self.out.push((Token::RBrace, span));
                     } else {
                         self.stray(span, tok);
@@ -286,15 +370,34 @@ impl<'s> Pass<'s> {
         self.close_parens();
         while let Some((open, open_span)) = self.stack.pop() {
             let at = self.eof;
-            self.diagnostics.push(
-                Diagnostic::error(
-                    codes::UNCLOSED_DELIMITER,
-                    at,
-                    format!("unclosed delimiter `{open}`"),
-                )
-                .with_primary_label("expected `}` before the end of the file")
-                .with_label(open_span, "unclosed delimiter"),
-            );
+            let mut d = Diagnostic::error(
+                codes::UNCLOSED_DELIMITER,
+                at,
+                format!("unclosed delimiter `{open}`"),
+            )
+            .with_primary_label("expected `}` before the end of the file")
+            .with_label(open_span, "unclosed delimiter");
+            d = match self.misfit.take() {
+                // The indentation says which block lost its `}`.
+                Some((close, inner)) => {
+                    let line = |s: Span| 1 + self.text[..s.start as usize].matches('\n').count();
+                    d.with_label(inner, "by the indentation, this `{` lost its `}`")
+                        .with_label(
+                            close,
+                            format!(
+                                "this `}}` closes the `{{` of line {}, though it is indented less",
+                                line(inner)
+                            ),
+                        )
+                        .with_help(format!(
+                            "add a `}}` before line {} to close the `{{` of line {}",
+                            line(close),
+                            line(inner)
+                        ))
+                }
+                None => d,
+            };
+            self.diagnostics.push(d);
             self.out.push((Token::RBrace, at));
             self.close_parens();
         }

@@ -144,7 +144,7 @@ fn unknown_skill_is_an_error_and_the_other_cuts_are_explained() {
     let file = dir.path().join("unknown.carve");
     std::fs::write(
         &file,
-        "units mm\ncut line from (0, 0) to (26, 0)\ncut line from (0, 10) to (26, 10) with skill=straight_lng\n",
+        format!("units mm\nskills \"{}/stdlib/skills/default.json\"\ncut line from (0, 0) to (26, 0)\ncut line from (0, 10) to (26, 10) with skill=straight_lng\n", env!("CARGO_MANIFEST_DIR")),
     )
     .unwrap();
     let (code, out, err) = carvec(&["explain", file.to_str().unwrap()]);

@@ -140,7 +140,7 @@ fn a_cut_that_does_not_adapt_is_marked() {
     let file = dir.path().join("unknown.carve");
     std::fs::write(
         &file,
-        "units mm\ncut line from (0, 0) to (26, 0)\ncut line from (0, 10) to (26, 10) with skill=nope\n",
+        format!("units mm\nskills \"{}/stdlib/skills/default.json\"\ncut line from (0, 0) to (26, 0)\ncut line from (0, 10) to (26, 10) with skill=nope\n", env!("CARGO_MANIFEST_DIR")),
     )
     .unwrap();
     let out = dir.path().join("unknown.svg");

@@ -2,7 +2,7 @@
 //! (grammar rules `cut`, `geometry`, `direction`).
 
 use super::{ident, kw, named_args, skip_except, Ex, In, Issue};
-use crate::diag::{codes, did_you_mean};
+use crate::diag::{all_close, codes, did_you_mean};
 use crate::span::{Span, Spanned};
 use crate::syntax::ast::{Direction, Expr, Geometry, StmtKind};
 use crate::syntax::lexer::Token;
@@ -124,9 +124,15 @@ fn direction<'a>() -> impl Parser<'a, In<'a>, Option<Spanned<Direction>>, Ex<'a>
             format!("unknown direction `{}`, expected `cw` or `ccw`", name.node),
         )
         .label("not a direction");
-        issue = match did_you_mean(&name.node, ["cw", "ccw"]) {
-            Some(d) => issue.help(format!("did you mean `{d}`?")),
-            None => issue.help("`cw` turns clockwise, `ccw` counter-clockwise (seen from above)"),
+        // `cww` is one letter from both: name both, what each means.
+        let meaning = |d: &str| match d {
+            "cw" => "`cw` (clockwise)",
+            _ => "`ccw` (counter-clockwise)",
+        };
+        issue = match all_close(&name.node, ["cw", "ccw"]).as_slice() {
+            [one] => issue.help(format!("did you mean {}?", meaning(one))),
+            [a, b] => issue.help(format!("did you mean {} or {}?", meaning(a), meaning(b))),
+            _ => issue.help("`cw` turns clockwise, `ccw` counter-clockwise (seen from above)"),
         };
         let span: Span = name.span;
         emitter.emit(issue.at(span));

@@ -239,6 +239,7 @@ pub(super) fn statement<'a>() -> impl Parser<'a, In<'a>, Stmt, Ex<'a>> + Clone {
         // matches costs an error record.
         choice((
             cut,
+            unknown_block_statement(),
             call,
             let_,
             for_,
@@ -310,6 +311,38 @@ fn stray_else<'a>() -> impl Parser<'a, In<'a>, StmtKind, Ex<'a>> + Clone {
                     .help("`else` follows the `}` of an `if` block: `if c { ... } else { ... }`")
                     .at(span),
             );
+            StmtKind::Error
+        })
+}
+
+/// A line that starts with a name and opens a `{` block: no statement that starts with a
+/// name takes a block, so it is a misspelt keyword (`transalte (10, 0) {`, `fro i in
+/// 0..3 {`), not a pattern call (E0111). The block is skipped whole.
+fn unknown_block_statement<'a>() -> impl Parser<'a, In<'a>, StmtKind, Ex<'a>> + Clone {
+    ident()
+        .then_ignore(
+            none_of([Token::Newline, Token::Semi, Token::LBrace, Token::RBrace]).repeated(),
+        )
+        .then_ignore(just(Token::LBrace).rewind())
+        .then_ignore(skip_line())
+        .validate(|name, _, emitter| {
+            let word = name.node.as_str();
+            let issue = Issue::new(
+                codes::UNKNOWN_STATEMENT,
+                format!("unknown statement `{word}`"),
+            );
+            let issue = match did_you_mean(word, STATEMENT_WORDS.iter().copied()) {
+                Some(k) => issue
+                    .label("not a statement")
+                    .help(format!("did you mean `{k}`?")),
+                None => issue
+                    .label("not a keyword that opens a block")
+                    .help(format!(
+                        "blocks follow `for`, `if`, `pattern` and the transforms; a pattern \
+                         call takes no block: `{word}(...)`"
+                    )),
+            };
+            emitter.emit(issue.at(name.span));
             StmtKind::Error
         })
 }
