@@ -17,29 +17,31 @@ use crate::compile::program::{
 };
 use crate::diag::{json, render, Diagnostic};
 use crate::drawing::Drawing;
-use crate::eval::{evaluate_path, Evaluated};
+use crate::eval::{evaluate_path, evaluate_read, Evaluated};
 use crate::span::SourceMap;
 use clap::{Args, ValueEnum};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// How diagnostics are printed.
+/// How diagnostics are printed (`--message-format`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
 pub enum MessageFormat {
     /// Rendered for people, on stderr.
     #[default]
     Human,
-    /// One JSON object per line, on stdout.
+    /// One JSON object per line, on stdout (on stderr when the command writes its own
+    /// output to stdout: `cuts`, `explain`, `-o -`).
     Json,
 }
 
 /// Arguments of `carvec check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// The `.carve` program to check.
+    /// The `.carve` program to check (`-`: read it from standard input).
     pub file: PathBuf,
-    /// How to print diagnostics.
+    /// How to print diagnostics: `human` on stderr, or `json`, one object per line on
+    /// stdout.
     #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
     pub message_format: MessageFormat,
     /// Stop after parsing and evaluation (what an editor shows as you type): fast, but
@@ -52,19 +54,56 @@ pub struct CheckArgs {
     pub rate: f64,
 }
 
-/// Evaluates `file`, or prints why it cannot be read (then the exit code is 2).
-pub fn load(file: &Path) -> Result<Evaluated, ExitCode> {
-    if let Err(e) = std::fs::metadata(file).and_then(|m| {
-        if m.is_file() {
-            Ok(())
-        } else {
-            Err(std::io::Error::other("not a file"))
-        }
-    }) {
-        eprintln!("error: cannot read `{}`: {e}", file.display());
-        return Err(ExitCode::from(2));
+/// The program path that means "read the program from standard input".
+pub const STDIN: &str = "-";
+
+/// The name a program read from standard input has in messages.
+pub const STDIN_NAME: &str = "<stdin>";
+
+/// True when `file` is `-`: the program comes from standard input.
+pub fn is_stdin(file: &Path) -> bool {
+    file == Path::new(STDIN)
+}
+
+/// The program's name as messages show it (`<stdin>` for `-`).
+pub fn shown(file: &Path) -> String {
+    if is_stdin(file) {
+        STDIN_NAME.to_string()
+    } else {
+        file.display().to_string()
     }
-    Ok(evaluate_path(file))
+}
+
+/// Evaluates `file` (standard input for `-`, its `use` paths relative to the current
+/// folder), or prints why it cannot be read (then the exit code is 2).
+pub fn load(file: &Path) -> Result<Evaluated, ExitCode> {
+    try_load(file).map_err(|message| {
+        eprintln!("{message}");
+        ExitCode::from(2)
+    })
+}
+
+/// Evaluates `file` as [`load`] does, or says why it cannot be read (`error: ...`).
+pub fn try_load(file: &Path) -> Result<Evaluated, String> {
+    if is_stdin(file) {
+        let stdin = std::io::stdin();
+        if stdin.is_terminal() {
+            eprintln!("reading the program from standard input (end it with Ctrl-D)");
+        }
+        let read = crate::input::read_bounded_from(stdin.lock(), crate::input::MAX_SOURCE_BYTES);
+        if let Err(crate::input::ReadError::Io(e)) = &read {
+            return Err(format!("error: cannot read standard input: {e}"));
+        }
+        return Ok(evaluate_read(STDIN_NAME, None, read, PathBuf::from(".")));
+    }
+    match std::fs::metadata(file) {
+        Ok(m) if m.is_file() => Ok(evaluate_path(file)),
+        Ok(_) => Err(format!(
+            "error: cannot read `{}`: not a file",
+            file.display()
+        )),
+        Err(e) => Err(format!("error: cannot read `{}`: {e}", file.display())),
+    }
 }
 
 /// A program that evaluated, with the skill library it names.
@@ -80,12 +119,12 @@ pub struct WithLibrary {
 }
 
 /// Evaluates `file` and loads its skill library. On front-end errors or a library that
-/// does not load, prints the diagnostics (human form) and returns exit code 1; when
-/// the file cannot be read, 2.
-pub fn load_with_library(file: &Path) -> Result<WithLibrary, ExitCode> {
+/// does not load, prints the diagnostics in `format` (JSON on stderr: the callers write
+/// their output on stdout) and returns exit code 1; when the file cannot be read, 2.
+pub fn load_with_library(file: &Path, format: MessageFormat) -> Result<WithLibrary, ExitCode> {
     let mut ev = load(file)?;
     let Some(drawing) = ev.drawing.take() else {
-        print_diagnostics(&ev, MessageFormat::Human);
+        print_diagnostics_to(&ev.diagnostics, &ev.sources, format, true);
         return Err(ExitCode::from(1));
     };
     match resolve_library(&drawing) {
@@ -97,26 +136,34 @@ pub fn load_with_library(file: &Path) -> Result<WithLibrary, ExitCode> {
         }),
         Err(d) => {
             ev.diagnostics.push(*d);
-            print_diagnostics(&ev, MessageFormat::Human);
+            print_diagnostics_to(&ev.diagnostics, &ev.sources, format, true);
             Err(ExitCode::from(1))
         }
     }
 }
 
-/// Prints the diagnostics of `ev` in `format`.
-pub fn print_diagnostics(ev: &Evaluated, format: MessageFormat) {
-    print_diagnostic_list(&ev.diagnostics, &ev.sources, format);
+/// Prints `diags` (spans into `sources`) in `format`: rendered on stderr (coloured as
+/// `--color` and `NO_COLOR` say, [`super::color`]), or one JSON object per line on
+/// stdout.
+pub fn print_diagnostic_list(diags: &[Diagnostic], sources: &SourceMap, format: MessageFormat) {
+    print_diagnostics_to(diags, sources, format, false);
 }
 
-/// Prints `diags` (spans into `sources`) in `format`: rendered on stderr (colour only on
-/// a terminal), or one JSON object per line on stdout.
-pub fn print_diagnostic_list(diags: &[Diagnostic], sources: &SourceMap, format: MessageFormat) {
+/// Like [`print_diagnostic_list`], but JSON goes to stderr when `stdout_taken` (the
+/// command's own output is on stdout: `cuts`, `explain`, `-o -`), so the two never mix.
+pub fn print_diagnostics_to(
+    diags: &[Diagnostic],
+    sources: &SourceMap,
+    format: MessageFormat,
+    stdout_taken: bool,
+) {
     match format {
         MessageFormat::Human => {
-            let color = std::io::stderr().is_terminal();
+            let color = super::color::stderr();
             let text = render::render_all(diags, sources, render::RenderOptions { color });
             eprint!("{text}");
         }
+        MessageFormat::Json if stdout_taken => eprint!("{}", json::render_lines(diags, sources)),
         MessageFormat::Json => print_stdout(&json::render_lines(diags, sources)),
     }
 }
@@ -148,7 +195,7 @@ pub fn run(args: CheckArgs) -> ExitCode {
     {
         let opts = CompileOptions {
             period: 1.0 / args.rate,
-            source: args.file.display().to_string(),
+            source: shown(&args.file),
         };
         let (c, more) = compile(drawing, &opts);
         compiled = c;
@@ -169,7 +216,7 @@ pub fn run(args: CheckArgs) -> ExitCode {
             None if n == 0 => format!("ok, {cuts}: nothing to compile"),
             None => format!("ok, {cuts} (front end only: parse and evaluation)"),
         };
-        eprintln!("{}: {what}", args.file.display());
+        eprintln!("{}: {what}", shown(&args.file));
     }
     ExitCode::SUCCESS
 }

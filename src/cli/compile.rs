@@ -5,24 +5,32 @@
 //! ([`crate::compile`]), check the path, and only then write the output atomically in
 //! the format of `--format` or of the output's extension. A failed compile writes
 //! nothing and leaves an existing output file untouched.
+//!
+//! `-` as the program reads it from standard input; `-o -` writes the output to
+//! standard output, in one piece after every check passed (a `.traj` unless `--format`
+//! says otherwise; a robot program of several files is refused). The work is done by
+//! [`build`], which returns a [`Report`] that [`run`] prints (and `carvec watch` too).
 
-use crate::cli::check::{load, print_diagnostics, MessageFormat};
+use crate::cli::check::{shown, try_load, MessageFormat};
+use crate::cli::output::{is_stdout, write_stdout};
+use crate::cli::report::{Report, PROGRAM_ERRORS, USAGE};
 use crate::compile::program::{compile, CompileOptions, DEFAULT_PERIOD};
 use crate::compile::stream::{compile_to_file, Outcome};
 use crate::dialect::{Dialect, Tolerance};
 use crate::motion::format::{Format, Program};
 use clap::Args;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Arguments of the compile (the default command).
 #[derive(Debug, Args)]
 pub struct CompileArgs {
-    /// The `.carve` program to compile.
+    /// The `.carve` program to compile (`-`: read it from standard input).
     pub file: Option<PathBuf>,
     /// The trajectory to write (`.traj`, `.json`, `.csv`), or a robot program: `.yaml`
     /// (ROS 2 JointTrajectory), `.script` (URScript), `.src` (KUKA KRL, with its `.dat`),
     /// `.mod` (ABB RAPID), `.py` (franky, for the FR3); see docs/robots/programs.md.
+    /// `-` writes to standard output (a `.traj` unless `--format` says otherwise).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Output format; default from the output's extension.
@@ -50,130 +58,150 @@ pub struct CompileArgs {
     /// Output sample rate, in hertz (samples per second).
     #[arg(long, default_value_t = 1.0 / DEFAULT_PERIOD)]
     pub rate: f64,
-    /// How to print diagnostics.
+    /// How to print diagnostics: `human` on stderr, or `json`, one object per line on
+    /// stdout (on stderr with `-o -`).
     #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
     pub message_format: MessageFormat,
 }
 
 /// Runs the compile.
 pub fn run(args: CompileArgs) -> ExitCode {
+    let to_stdout = args.output.as_deref().is_some_and(is_stdout);
+    let report = build(&args);
+    report.print(args.message_format, to_stdout);
+    report.exit()
+}
+
+/// Compiles as `carvec FILE -o OUT` does and writes the output; says what happened
+/// without printing it (`carvec watch` prints it its own way).
+pub fn build(args: &CompileArgs) -> Report {
     let (Some(file), Some(output)) = (&args.file, &args.output) else {
-        eprintln!(
+        return Report::failed(
+            USAGE,
             "error: give a program and an output: `carvec rope.carve -o rope.traj`\n\
-             (see `carvec --help` for the other commands)"
+             (see `carvec --help` for the other commands)",
         );
-        return ExitCode::from(2);
     };
+    let to_stdout = is_stdout(output);
     let chosen = match &args.format {
         Some(name) => Format::from_name(name)
             .map(Output::Trajectory)
             .or_else(|| Dialect::from_name(name).map(Output::Program)),
+        // `-o -` has no extension: a `.traj` unless `--format` says otherwise.
+        None if to_stdout => Some(Output::Trajectory(Format::Traj)),
         None => Format::from_extension(output)
             .map(Output::Trajectory)
             .or_else(|| Dialect::from_extension(output).map(Output::Program)),
     };
     let Some(chosen) = chosen else {
-        eprintln!(
-            "error: cannot tell the output format from `{}`: use a `.traj`, `.json`, `.csv`, \
-             `.yaml`, `.script`, `.src`, `.mod` or `.py` name, or `--format`",
-            output.display()
+        return Report::failed(
+            USAGE,
+            format!(
+                "error: cannot tell the output format from `{}`: use a `.traj`, `.json`, `.csv`, \
+                 `.yaml`, `.script`, `.src`, `.mod` or `.py` name, or `--format`",
+                output.display()
+            ),
         );
-        return ExitCode::from(2);
     };
-    let tolerance = match tolerance(&args) {
+    if to_stdout && chosen == Output::Program(Dialect::Krl) {
+        return Report::failed(
+            USAGE,
+            "error: `-o -` writes one text to standard output, and a KUKA KRL program is two \
+             files (`.src` and `.dat`): give a file name, `-o rope.src`",
+        );
+    }
+    let tolerance = match tolerance(args) {
         Ok(t) => t,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return ExitCode::from(2);
-        }
+        Err(m) => return Report::failed(USAGE, format!("error: {m}")),
     };
     // Below 1 Hz the samples are seconds apart: too coarse to follow a cut, and at
     // 1e-300 Hz the sample times overflow.
     if !(args.rate.is_finite() && (1.0..=10_000.0).contains(&args.rate)) {
-        eprintln!(
-            "error: `--rate` must be from 1 to 10000 Hz, found {:?}",
-            args.rate
+        return Report::failed(
+            USAGE,
+            format!(
+                "error: `--rate` must be from 1 to 10000 Hz, found {:?}",
+                args.rate
+            ),
         );
-        return ExitCode::from(2);
     }
-    let mut ev = match load(file) {
+    let mut ev = match try_load(file) {
         Ok(ev) => ev,
-        Err(code) => return code,
+        Err(m) => return Report::failed(USAGE, m),
     };
-    let Some(drawing) = ev.drawing.take() else {
-        print_diagnostics(&ev, args.message_format);
-        return ExitCode::from(1);
+    let drawing = ev.drawing.take();
+    let mut report = Report::evaluated(&mut ev);
+    let Some(drawing) = drawing else {
+        report.code = PROGRAM_ERRORS;
+        return report;
     };
     let opts = CompileOptions {
         period: 1.0 / args.rate,
-        source: file.display().to_string(),
+        source: shown(file),
     };
     let format = match chosen {
         Output::Trajectory(f) => f,
         Output::Program(d) => {
-            return compile_program(&args, &mut ev, &drawing, &opts, d, tolerance)
+            return compile_program(args, report, &drawing, &opts, d, tolerance);
         }
     };
-    if format.streams() {
+    let name = shown(file);
+    let summary = |cuts: usize, duration: f64, samples: usize| {
+        format!(
+            "{name}: {cuts} cuts, {duration:.1} s, {samples} samples at {} Hz -> {}",
+            args.rate,
+            output.display()
+        )
+    };
+    if format.streams() && !to_stdout {
         let (outcome, diags) = compile_to_file(&drawing, &opts, format, output);
-        ev.diagnostics.extend(diags);
-        print_diagnostics(&ev, args.message_format);
+        report.diagnostics.extend(diags);
         return match outcome {
             Outcome::Written(w) => {
-                if args.message_format == MessageFormat::Human {
-                    eprintln!(
-                        "{}: {} cuts, {:.1} s, {} samples at {} Hz -> {}",
-                        file.display(),
-                        w.cuts,
-                        w.duration,
-                        w.samples,
-                        args.rate,
-                        output.display()
-                    );
-                }
-                ExitCode::SUCCESS
+                report.summary = Some(summary(w.cuts, w.duration, w.samples));
+                report
             }
-            Outcome::Stopped => {
-                no_cuts_note(&drawing, file);
-                ExitCode::from(1)
-            }
-            Outcome::Io(e) => {
-                eprintln!("error: cannot write `{}`: {e}", output.display());
-                ExitCode::from(2)
-            }
+            Outcome::Stopped => no_cuts(report, &drawing, file),
+            Outcome::Io(e) => report.fail(USAGE, cannot_write(output, &e)),
         };
     }
     let (compiled, diags) = compile(&drawing, &opts);
-    ev.diagnostics.extend(diags);
-    print_diagnostics(&ev, args.message_format);
+    report.diagnostics.extend(diags);
     let Some(compiled) = compiled else {
-        no_cuts_note(&drawing, file);
-        return ExitCode::from(1);
+        return no_cuts(report, &drawing, file);
     };
     let program = Program {
         trajectory: &compiled.trajectory,
         meta: &compiled.meta,
         cuts: &compiled.cut_meta,
     };
-    if let Err(e) = format.write_file(output, &program) {
-        eprintln!("error: cannot write `{}`: {e}", output.display());
-        return ExitCode::from(2);
+    let written = if to_stdout {
+        write_stdout(format.dialect().write(&program).as_bytes())
+    } else {
+        format.write_file(output, &program)
+    };
+    if let Err(e) = written {
+        return report.fail(USAGE, cannot_write(output, &e));
     }
-    if args.message_format == MessageFormat::Human {
-        eprintln!(
-            "{}: {} cuts, {:.1} s, {} samples at {} Hz -> {}",
-            file.display(),
-            compiled.cuts.len(),
-            compiled.trajectory.duration(),
-            compiled.trajectory.samples.len(),
-            args.rate,
-            output.display()
-        );
+    report.summary = Some(summary(
+        compiled.cuts.len(),
+        compiled.trajectory.duration(),
+        compiled.trajectory.samples.len(),
+    ));
+    report
+}
+
+/// `error: cannot write `OUT`: why` (`standard output` for `-`).
+fn cannot_write(output: &Path, e: &std::io::Error) -> String {
+    if is_stdout(output) {
+        format!("error: cannot write to standard output: {e}")
+    } else {
+        format!("error: cannot write `{}`: {e}", output.display())
     }
-    ExitCode::SUCCESS
 }
 
 /// What the compile writes.
+#[derive(Debug, Clone, Copy, PartialEq)]
 enum Output {
     /// A trajectory format.
     Trajectory(Format),
@@ -207,31 +235,31 @@ fn tolerance(args: &CompileArgs) -> Result<Tolerance, String> {
 /// Compiles in memory and writes a robot program in `dialect`.
 fn compile_program(
     args: &CompileArgs,
-    ev: &mut crate::eval::Evaluated,
+    mut report: Report,
     drawing: &crate::drawing::Drawing,
     opts: &CompileOptions,
     dialect: Dialect,
     tolerance: Tolerance,
-) -> ExitCode {
+) -> Report {
     let (Some(file), Some(output)) = (&args.file, &args.output) else {
-        unreachable!("checked by `run`")
+        unreachable!("checked by `build`")
     };
     let (compiled, diags) = compile(drawing, opts);
-    ev.diagnostics.extend(diags);
-    print_diagnostics(ev, args.message_format);
+    report.diagnostics.extend(diags);
     let Some(compiled) = compiled else {
-        no_cuts_note(drawing, file);
-        return ExitCode::from(1);
+        return no_cuts(report, drawing, file);
     };
     let program = Program {
         trajectory: &compiled.trajectory,
         meta: &compiled.meta,
         cuts: &compiled.cut_meta,
     };
+    let to_stdout = is_stdout(output);
     let options = crate::dialect::Options {
         tolerance,
         name: output
             .file_stem()
+            .filter(|_| !to_stdout)
             .map_or("carvec".into(), |s| s.to_string_lossy().into_owned()),
         max_moves: args.max_moves.map(|m| m as usize),
         ur_motion: crate::dialect::UrMotion::from_name(&args.ur_motion).unwrap_or_default(),
@@ -239,36 +267,58 @@ fn compile_program(
     let files = match dialect.write(&program, &options) {
         Ok(f) => f,
         Err(m) => {
-            eprintln!("error: cannot write a {} program: {m}", dialect.name());
-            return ExitCode::from(1);
+            return report.fail(
+                PROGRAM_ERRORS,
+                format!("error: cannot write a {} program: {m}", dialect.name()),
+            )
         }
     };
-    if let Err(e) = crate::dialect::write_files(output, &files) {
-        eprintln!("error: cannot write `{}`: {e}", output.display());
-        return ExitCode::from(2);
+    let written = match files.as_slice() {
+        [one] if to_stdout => write_stdout(one.text.as_bytes()),
+        _ if to_stdout => {
+            return report.fail(
+                USAGE,
+                format!(
+                    "error: `-o -` writes one text to standard output, and this {} program \
+                     is split into {} files (`--max-moves`): give a file name",
+                    dialect.name(),
+                    files.len()
+                ),
+            )
+        }
+        _ => crate::dialect::write_files(output, &files),
+    };
+    if let Err(e) = written {
+        return report.fail(USAGE, cannot_write(output, &e));
     }
-    if args.message_format == MessageFormat::Human {
-        let names: Vec<String> = files
-            .iter()
-            .map(|f| f.path(output).display().to_string())
-            .collect();
-        eprintln!(
-            "{}: {} cuts, {:.1} s, {} program -> {}",
-            file.display(),
-            compiled.cuts.len(),
-            compiled.trajectory.duration(),
-            dialect.name(),
+    let names: Vec<String> = files
+        .iter()
+        .map(|f| f.path(output).display().to_string())
+        .collect();
+    report.summary = Some(format!(
+        "{}: {} cuts, {:.1} s, {} program -> {}",
+        shown(file),
+        compiled.cuts.len(),
+        compiled.trajectory.duration(),
+        dialect.name(),
+        if to_stdout {
+            "-".to_string()
+        } else {
             names.join(", ")
-        );
-    }
-    ExitCode::SUCCESS
+        }
+    ));
+    report
 }
 
-fn no_cuts_note(drawing: &crate::drawing::Drawing, file: &std::path::Path) {
+/// Ends a compile that stopped on errors: exit code 1, and a line when there was
+/// nothing to compile.
+fn no_cuts(mut report: Report, drawing: &crate::drawing::Drawing, file: &Path) -> Report {
+    report.code = PROGRAM_ERRORS;
     if drawing.cuts.is_empty() {
-        eprintln!(
+        report.errors.push(format!(
             "error: `{}` has no cuts: nothing to compile",
-            file.display()
-        );
+            shown(file)
+        ));
     }
+    report
 }

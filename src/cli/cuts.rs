@@ -5,7 +5,7 @@
 //! call chain. `--json` prints the whole drawing (settings and cuts, SI units) with each
 //! cut's observations sampled at equal arc length and its local frame.
 
-use super::check::{load, print_diagnostic_list, print_diagnostics, print_stdout, MessageFormat};
+use super::check::{load, print_diagnostics_to, print_stdout, MessageFormat};
 use crate::compile::explain::{source_ref, SourceRef};
 use crate::compile::program::resolve_library;
 use crate::drawing::{Cut, Drawing};
@@ -20,7 +20,7 @@ use std::process::ExitCode;
 /// Arguments of `carvec cuts`.
 #[derive(Debug, Args)]
 pub struct CutsArgs {
-    /// The `.carve` program.
+    /// The `.carve` program (`-`: read it from standard input).
     pub file: PathBuf,
     /// Print the whole drawing as JSON (SI units: metres, radians, m/s) instead of a
     /// table, with each cut's observations and local frame.
@@ -31,6 +31,10 @@ pub struct CutsArgs {
     /// as the compile uses it.
     #[arg(long, value_name = "MM")]
     pub frame_window: Option<f64>,
+    /// How to print diagnostics: `human`, or `json`, one object per line (on stderr:
+    /// stdout carries the cuts).
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    pub message_format: MessageFormat,
 }
 
 /// Runs `carvec cuts`.
@@ -39,7 +43,7 @@ pub fn run(args: CutsArgs) -> ExitCode {
         Ok(ev) => ev,
         Err(code) => return code,
     };
-    print_diagnostics(&ev, MessageFormat::Human);
+    print_diagnostics_to(&ev.diagnostics, &ev.sources, args.message_format, true);
     let Some(drawing) = &ev.drawing else {
         return ExitCode::from(1);
     };
@@ -54,7 +58,7 @@ pub fn run(args: CutsArgs) -> ExitCode {
             None => match resolve_library(drawing) {
                 Ok((choice, _)) => choice.model().library.preparation.frame_window_length,
                 Err(d) => {
-                    print_diagnostic_list(&[*d], &ev.sources, MessageFormat::Human);
+                    print_diagnostics_to(&[*d], &ev.sources, args.message_format, true);
                     return ExitCode::from(1);
                 }
             },

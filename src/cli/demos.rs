@@ -71,6 +71,13 @@ pub fn run(args: DemosArgs) -> ExitCode {
 }
 
 fn run_synth(args: SynthArgs) -> ExitCode {
+    if crate::cli::output::is_stdout(&args.output) {
+        eprintln!(
+            "error: `-o -` writes one text to standard output, and a demonstration set is a \
+             folder of files: give a folder, `-o demos/`"
+        );
+        return ExitCode::from(2);
+    }
     if args.output.exists() && !args.output.is_dir() {
         eprintln!(
             "error: cannot write to `{}`: it is a file, not a folder",

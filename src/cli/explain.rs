@@ -6,11 +6,12 @@
 //! posterior, the log-likelihood against the skill's training range, the
 //! out-of-distribution flag, length, depth, adjustments and duration. `--json` prints
 //! [`crate::compile::explain::Explanation`] instead (schema in `docs/compile.md`).
-//! Diagnostics go to stderr as in `carvec check`; exit code 0 when the program has no
+//! Diagnostics go to stderr (JSON too, with `--message-format json`: stdout carries
+//! the explanation); exit code 0 when the program has no
 //! errors, 1 when it has, 2 when the file cannot be read.
 
 use super::check::{
-    load_with_library, print_diagnostic_list, print_stdout, MessageFormat, WithLibrary,
+    load_with_library, print_diagnostics_to, print_stdout, MessageFormat, WithLibrary,
 };
 use super::table::{render, stdout_colour, Style};
 use crate::compile::explain::{explain, Explanation, JointFacts};
@@ -24,12 +25,16 @@ use std::process::ExitCode;
 /// Arguments of `carvec explain`.
 #[derive(Debug, Args)]
 pub struct ExplainArgs {
-    /// The `.carve` program to explain.
+    /// The `.carve` program to explain (`-`: read it from standard input).
     pub file: PathBuf,
     /// Print the explanation as JSON (SI units: metres, radians, seconds) with each
     /// cut's scores, observations, local frame and conditioned mean weights.
     #[arg(long)]
     pub json: bool,
+    /// How to print diagnostics: `human`, or `json`, one object per line (on stderr:
+    /// stdout carries the explanation).
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    pub message_format: MessageFormat,
 }
 
 /// Runs `carvec explain`.
@@ -39,14 +44,14 @@ pub fn run(args: ExplainArgs) -> ExitCode {
         drawing,
         library: choice,
         library_name: library,
-    } = match load_with_library(&args.file) {
+    } = match load_with_library(&args.file, args.message_format) {
         Ok(w) => w,
         Err(code) => return code,
     };
     let model = choice.model();
     let (cuts, diags) = adapt_all(&drawing, model);
     ev.diagnostics.extend(diags);
-    print_diagnostic_list(&ev.diagnostics, &ev.sources, MessageFormat::Human);
+    print_diagnostics_to(&ev.diagnostics, &ev.sources, args.message_format, true);
     let explanation = explain(&drawing, &ev.sources, model, &library, &cuts);
     if args.json {
         match serde_json::to_string_pretty(&explanation) {

@@ -115,6 +115,15 @@ pub fn run(args: &LearnArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     }
+    if crate::cli::output::is_stdout(&args.output) {
+        // The library is the output: the summary goes to stderr.
+        if let Err(e) = crate::cli::output::write_stdout(json.as_bytes()) {
+            eprintln!("error: cannot write to standard output: {e}");
+            return ExitCode::from(2);
+        }
+        eprint!("{}", crate::cli::skills::summary(&learned.library));
+        return ExitCode::SUCCESS;
+    }
     if let Err(e) = write_atomic(&args.output, json.as_bytes()) {
         eprintln!("error: cannot write `{}`: {e}", args.output.display());
         return ExitCode::from(2);

@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 pub mod check;
+pub mod color;
 pub mod compile;
 pub mod cuts;
 pub mod demos;
@@ -15,9 +16,13 @@ pub mod explain;
 pub mod learn;
 pub mod lsp;
 pub mod output;
+pub mod picture;
 pub mod preview;
+pub mod report;
 pub mod skills;
+pub mod suggest;
 pub mod table;
+pub mod watch;
 
 /// carvec: compile hand-written carving programs into robot tool paths shaped by
 /// learned human carving skill.
@@ -38,11 +43,16 @@ pub mod table;
     carvec explain examples/rope.carve                     per cut: skill, posterior, depth, time\n  \
     carvec explain examples/rope.carve --json              the same with observations, frames, weights\n  \
     carvec preview examples/rope.carve -o rope.svg         top and side view of what will be carved\n  \
+    carvec preview examples/rope.carve -o rope.png         the same as a PNG picture\n  \
+    carvec watch examples/rope.carve -o rope.svg           preview (or compile) again on every save\n  \
     carvec demos synth --seed 7 -o demos/                  generate the synthetic demonstrations\n  \
     carvec learn stdlib/demos/synthetic -o oak.json        learn a skill library from demonstrations\n  \
     carvec skills show default                             the skills of the built-in library\n  \
     carvec skills plot default -o skills.svg               draw them (mean ± 2σ over phase)\n  \
     carvec lsp                                             language server for editors (stdio)\n\n\
+    Conventions: `-` as the program reads standard input, `-o -` writes to standard output;\n\
+    --color auto|always|never (and NO_COLOR) for diagnostics; --message-format json on every\n\
+    command that reports diagnostics. Docs: docs/compile.md#the-command-line\n\n\
     Exit codes: 0 ok, 1 the program has errors, 2 usage or I/O errors. Docs: docs/README.md\n\
     Limits on input (nesting 64, files 4 MiB, 100 messages printed, ...): docs/limits.md")]
 pub struct Cli {
@@ -52,6 +62,12 @@ pub struct Cli {
     /// The default command: compile a program.
     #[command(flatten)]
     pub compile: compile::CompileArgs,
+    /// When to colour diagnostics and tables: `auto` (the default: on a terminal,
+    /// unless `NO_COLOR` is set), `always` or `never`.
+    // No default value: a global flag's default in a subcommand would hide the value
+    // given before the subcommand.
+    #[arg(long, global = true, value_enum, value_name = "WHEN")]
+    pub color: Option<color::ColorChoice>,
 }
 
 /// Subcommands.
@@ -89,11 +105,23 @@ pub enum Command {
     /// Show or plot a skill library.
     /// Example: `carvec skills plot default -o skills.svg`
     Skills(skills::SkillsArgs),
+    /// Compile (or, for a `.svg` or `.png` output, preview) again on every save of the
+    /// program or a file it uses, printing the diagnostics when they change.
+    /// Example: `carvec watch rope.carve -o rope.svg`
+    Watch(watch::WatchArgs),
 }
 
 /// Parses the command line, runs it and returns the process exit code.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let args = color::hoist(std::env::args_os().collect());
+    let cmd = <Cli as clap::CommandFactory>::command();
+    let names: Vec<&str> = cmd.get_subcommands().map(|c| c.get_name()).collect();
+    if let Some(message) = suggest::misspelt_command(&args, &names) {
+        eprintln!("{message}");
+        return ExitCode::from(2);
+    }
+    let cli = Cli::parse_from(args);
+    color::set(cli.color.unwrap_or_default());
     match cli.command {
         None => compile::run(cli.compile),
         Some(Command::Compile(args)) => compile::run(args),
@@ -105,6 +133,7 @@ pub fn main() -> ExitCode {
         Some(Command::Lsp(args)) => lsp::run(args),
         Some(Command::Preview(args)) => preview::run(args),
         Some(Command::Skills(args)) => skills::run(&args),
+        Some(Command::Watch(args)) => watch::run(args),
     }
 }
 

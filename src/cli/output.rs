@@ -10,6 +10,10 @@
 //!   to directly, in place, since it cannot be replaced (and must not be);
 //! - a read-only file: refused, left as it is.
 //!
+//! A missing folder is named in the error (`the folder `out` does not exist`), not the
+//! temporary file that could not be made in it. `-o -` is standard output
+//! ([`is_stdout`]): the commands write their text there in one piece, after the checks.
+//!
 //! Temporary files are named `.NAME.carvec-XXXXXX.tmp` beside the output `NAME`; one
 //! left behind by a killed run (older than [`STALE`]) is removed by the next write of
 //! the same output.
@@ -54,6 +58,58 @@ fn target(path: &Path) -> std::io::Result<Target> {
     }
 }
 
+/// True for the output name `-`: standard output.
+pub fn is_stdout(path: &Path) -> bool {
+    path == Path::new("-")
+}
+
+/// Writes `bytes` to standard output in one piece; a closed pipe is not an error.
+pub fn write_stdout(bytes: &[u8]) -> std::io::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(bytes).and_then(|_| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => r,
+    }
+}
+
+/// The folder an output goes in (`.` for a bare name), checked to exist: the error
+/// names the folder, where creating the temporary file would name that file.
+fn folder_of(path: &Path) -> std::io::Result<&Path> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    match std::fs::metadata(dir) {
+        Ok(m) if m.is_dir() => Ok(dir),
+        Ok(_) => Err(std::io::Error::other(format!(
+            "`{}` is not a folder",
+            dir.display()
+        ))),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(std::io::Error::new(
+            e.kind(),
+            format!("the folder `{}` does not exist", dir.display()),
+        )),
+        Err(e) => Err(in_folder(dir, e)),
+    }
+}
+
+/// An error about a file made in `dir`, told about the folder (without the name of
+/// the temporary file the error may carry).
+fn in_folder(dir: &Path, e: std::io::Error) -> std::io::Error {
+    let kind = e.kind();
+    let why = match kind {
+        std::io::ErrorKind::Other => e.to_string(),
+        _ => std::io::Error::from(kind).to_string(),
+    };
+    std::io::Error::new(
+        kind,
+        format!(
+            "cannot create a file in the folder `{}`: {why}",
+            dir.display()
+        ),
+    )
+}
+
 /// Writes `bytes` to `path` atomically (temp file + rename in the same directory).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     write_atomic_with(path, |w| w.write_all(bytes))
@@ -77,16 +133,14 @@ where
         }
         Target::Replace(path) => path,
     };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let dir = folder_of(&path)?;
     let prefix = temp_prefix(&path);
     remove_stale(dir, &prefix);
     let tmp = tempfile::Builder::new()
         .prefix(&prefix)
         .suffix(".tmp")
-        .tempfile_in(dir)?;
+        .tempfile_in(dir)
+        .map_err(|e| in_folder(dir, e))?;
     {
         let mut w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file());
         write(&mut w)?;
@@ -135,11 +189,8 @@ fn remove_stale(dir: &Path, prefix: &str) {
 pub fn write_atomic_all(files: &[(std::path::PathBuf, &[u8])]) -> std::io::Result<()> {
     let mut temps = Vec::with_capacity(files.len());
     for (path, bytes) in files {
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d,
-            _ => Path::new("."),
-        };
-        let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+        let dir = folder_of(path)?;
+        let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| in_folder(dir, e))?;
         tmp.write_all(bytes)?;
         temps.push(tmp);
     }
@@ -234,6 +285,25 @@ mod tests {
         let err = write_atomic(&ro, b"replace").unwrap_err();
         assert!(err.to_string().contains("read-only"), "{err}");
         assert_eq!(std::fs::read(&ro).unwrap(), b"keep");
+    }
+
+    #[test]
+    fn a_missing_folder_is_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("nowhere").join("o.traj");
+        let err = write_atomic(&out, b"x").unwrap_err().to_string();
+        let folder = dir.path().join("nowhere");
+        assert_eq!(
+            err,
+            format!("the folder `{}` does not exist", folder.display())
+        );
+        let err = write_atomic_all(&[(out, b"x".as_slice())])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("nowhere") && !err.contains(".carvec-"),
+            "{err}"
+        );
     }
 
     #[test]

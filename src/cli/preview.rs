@@ -1,19 +1,25 @@
-//! `carvec preview FILE -o out.svg`: a picture of what the program will carve.
+//! `carvec preview FILE -o out.svg` (or `out.png`): a picture of what the program will
+//! carve.
 //!
 //! Compiles the program; when the compile succeeds the picture shows its cuts and its
 //! travel. When it fails on a check, the per-cut stage and the motion are run again
 //! without stopping, so the picture still shows every adapted cut and the travel, with
 //! the failing cuts marked red (a maker previews to see what is wrong). Nothing is
 //! written when the program does not evaluate (front-end errors) or names a library
-//! that does not load. The SVG is written atomically. Exit code 0 when the program
+//! that does not load. The SVG (or the PNG rendered from it, [`picture`]) is written
+//! atomically; `-o -` writes the SVG to standard output. Exit code 0 when the program
 //! compiles, 1 when it has errors (the preview is still written when there is something
 //! to show), 2 on usage or I/O errors.
 
-use super::check::{load_with_library, print_diagnostic_list, MessageFormat, WithLibrary};
-use super::output::write_atomic;
+use super::check::{shown, try_load, MessageFormat};
+use super::output::is_stdout;
+use super::picture;
+use super::report::{Report, PROGRAM_ERRORS, USAGE};
 use crate::compile::adapt::AdaptedCut;
 use crate::compile::explain::is_out_of_distribution;
-use crate::compile::program::{adapt_all, compile, CompileOptions, DEFAULT_PERIOD};
+use crate::compile::program::{
+    adapt_all, compile, resolve_library, CompileOptions, DEFAULT_PERIOD,
+};
 use crate::diag::Diagnostic;
 use crate::drawing::Drawing;
 use crate::motion::plan::JointFailure;
@@ -28,11 +34,16 @@ use std::process::ExitCode;
 /// Arguments of `carvec preview`.
 #[derive(Debug, Args)]
 pub struct PreviewArgs {
-    /// The `.carve` program to preview.
+    /// The `.carve` program to preview (`-`: read it from standard input).
     pub file: PathBuf,
-    /// The SVG file to write.
+    /// The picture to write: `.svg`, or `.png` (rendered from the SVG); `-` writes the
+    /// SVG to standard output.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// How to print diagnostics: `human` on stderr, or `json`, one object per line on
+    /// stdout (on stderr with `-o -`).
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    pub message_format: MessageFormat,
 }
 
 /// What the failed compile leaves to show: adapted cuts, travel if motion builds, and
@@ -121,30 +132,40 @@ fn salvage(drawing: &Drawing, model: &SkillModel) -> Salvage {
 
 /// Runs `carvec preview`.
 pub fn run(args: PreviewArgs) -> ExitCode {
+    let report = build(&args);
+    report.print(args.message_format, is_stdout(&args.output));
+    report.exit()
+}
+
+/// Previews as `carvec preview` does and writes the picture; says what happened
+/// without printing it (`carvec watch` prints it its own way).
+pub fn build(args: &PreviewArgs) -> Report {
+    let mut ev = match try_load(&args.file) {
+        Ok(ev) => ev,
+        Err(m) => return Report::failed(USAGE, m),
+    };
     // Nothing to draw on front-end errors or without a library: nothing is written.
-    let WithLibrary {
-        mut ev,
-        drawing,
-        library: choice,
-        ..
-    } = match load_with_library(&args.file) {
-        Ok(w) => w,
-        Err(code) => {
-            if code == ExitCode::from(1) {
-                eprintln!("error: nothing previewed: the program has errors");
-            }
-            return code;
+    let drawing = ev.drawing.take();
+    let mut report = Report::evaluated(&mut ev);
+    let nothing = "error: nothing previewed: the program has errors";
+    let Some(drawing) = drawing else {
+        return report.fail(PROGRAM_ERRORS, nothing);
+    };
+    let choice = match resolve_library(&drawing) {
+        Ok((choice, _)) => choice,
+        Err(d) => {
+            report.diagnostics.push(*d);
+            return report.fail(PROGRAM_ERRORS, nothing);
         }
     };
     let model = choice.model();
     let opts = CompileOptions {
         period: DEFAULT_PERIOD,
-        source: args.file.display().to_string(),
+        source: shown(&args.file),
     };
     let (compiled, diags) = compile(&drawing, &opts);
-    ev.diagnostics.extend(diags);
-    print_diagnostic_list(&ev.diagnostics, &ev.sources, MessageFormat::Human);
-    let ok = !ev.diagnostics.iter().any(Diagnostic::is_error);
+    report.diagnostics.extend(diags);
+    let ok = !report.diagnostics.iter().any(Diagnostic::is_error);
     let s = match compiled {
         Some(c) => Salvage {
             cuts: c.cuts,
@@ -156,7 +177,7 @@ pub fn run(args: PreviewArgs) -> ExitCode {
     };
     let title = format!(
         "{}: {} cut{}{}",
-        args.file.display(),
+        shown(&args.file),
         drawing.cuts.len(),
         if drawing.cuts.len() == 1 { "" } else { "s" },
         if s.problems.is_empty() {
@@ -181,13 +202,14 @@ pub fn run(args: PreviewArgs) -> ExitCode {
         note: s.note.clone(),
     };
     let svg = render_svg(&preview);
-    if let Err(e) = write_atomic(&args.output, svg.as_bytes()) {
-        eprintln!("error: cannot write `{}`: {e}", args.output.display());
-        return ExitCode::from(2);
+    match picture::write(&args.output, &svg) {
+        Ok(Some(warning)) => report.errors.push(warning),
+        Ok(None) => {}
+        Err(m) => return report.fail(USAGE, format!("error: {m}")),
     }
-    eprintln!(
+    report.summary = Some(format!(
         "{}: preview of {} cuts{} -> {}",
-        args.file.display(),
+        shown(&args.file),
         drawing.cuts.len(),
         if s.problems.is_empty() {
             String::new()
@@ -195,10 +217,9 @@ pub fn run(args: PreviewArgs) -> ExitCode {
             format!(", {} marked failing", s.problems.len())
         },
         args.output.display()
-    );
-    if ok {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
+    ));
+    if !ok {
+        report.code = PROGRAM_ERRORS;
     }
+    report
 }

@@ -1,6 +1,5 @@
 //! `carvec skills show|plot LIB`: look inside a skill library.
 
-use crate::cli::output::write_atomic;
 use crate::library::builtin::load_named;
 use crate::library::SkillLibrary;
 use crate::skills::SkillModel;
@@ -36,7 +35,8 @@ pub enum SkillsAction {
         /// A library file, or `default` for the built-in one.
         #[arg(default_value = "default")]
         library: String,
-        /// The SVG to write.
+        /// The picture to write: `.svg`, or `.png` (rendered from the SVG); `-` writes
+        /// the SVG to standard output.
         #[arg(short, long)]
         output: PathBuf,
     },
@@ -61,13 +61,18 @@ pub fn run(args: &SkillsArgs) -> ExitCode {
         }
         SkillsAction::Plot { output, .. } => {
             let svg = crate::skills::plot::plot_svg(&SkillModel::new(lib));
-            match write_atomic(output, svg.as_bytes()) {
-                Ok(()) => {
-                    println!("wrote {}", output.display());
+            match crate::cli::picture::write(output, &svg) {
+                Ok(warning) => {
+                    if let Some(w) = warning {
+                        eprintln!("{w}");
+                    }
+                    if !crate::cli::output::is_stdout(output) {
+                        println!("wrote {}", output.display());
+                    }
                     ExitCode::SUCCESS
                 }
-                Err(e) => {
-                    eprintln!("error: cannot write `{}`: {e}", output.display());
+                Err(m) => {
+                    eprintln!("error: {m}");
                     ExitCode::from(2)
                 }
             }

@@ -4,7 +4,6 @@
 //! can be added afterwards without breaking the alignment.
 
 use std::fmt::Write as _;
-use std::io::IsTerminal;
 
 /// A text style for a cell, written as an ANSI escape on a terminal.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,9 +29,10 @@ impl Style {
     }
 }
 
-/// True when stdout is a terminal and `NO_COLOR` is not set: colour the output.
+/// True when the output is to be coloured: stdout is a terminal and `NO_COLOR` is not
+/// set, or `--color always` ([`super::color`]).
 pub fn stdout_colour() -> bool {
-    std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+    super::color::stdout()
 }
 
 /// Renders `rows` (the first is the header) with columns two spaces apart; columns

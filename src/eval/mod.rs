@@ -71,13 +71,27 @@ impl Evaluated {
 
 /// Reads and evaluates the file at `path`; `use` paths are relative to it.
 pub fn evaluate_path(path: &Path) -> Evaluated {
-    let name = path.display().to_string();
-    match crate::input::read_bounded(path, crate::input::MAX_SOURCE_BYTES) {
+    let read = crate::input::read_bounded(path, crate::input::MAX_SOURCE_BYTES);
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    evaluate_read(&path.display().to_string(), Some(path), read, dir)
+}
+
+/// Evaluates what was read (or failed to be read) as the program named `name`, from
+/// `path` when it came from a file (`None` for standard input); `use` paths are
+/// relative to `base_dir`. A read error, text that is not UTF-8 or over the size limit
+/// is one diagnostic at the start of the program.
+pub fn evaluate_read(
+    name: &str,
+    path: Option<&Path>,
+    read: Result<Vec<u8>, crate::input::ReadError>,
+    base_dir: PathBuf,
+) -> Evaluated {
+    let name = name.to_string();
+    match read {
         Ok(bytes) => match String::from_utf8(bytes) {
             Ok(text) => {
-                let file = SourceFile::new(name, Some(path.to_path_buf()), text);
-                let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-                evaluate_file(file, dir, EvalLimits::default())
+                let file = SourceFile::new(name, path.map(Path::to_path_buf), text);
+                evaluate_file(file, base_dir, EvalLimits::default())
             }
             Err(e) => unreadable(
                 name,

@@ -452,9 +452,22 @@ impl fmt::Display for Token<'_> {
     }
 }
 
+/// The byte order mark some editors write at the start of a UTF-8 file (U+FEFF).
+pub const BOM: char = '\u{feff}';
+
+/// A logos lexer over `text`, past a byte order mark at its start (accepted and
+/// ignored; spans stay byte offsets into `text`). Elsewhere U+FEFF is an invalid token.
+pub fn lexer(text: &str) -> logos::Lexer<'_, Token<'_>> {
+    let mut lex = Token::lexer(text);
+    if text.starts_with(BOM) {
+        lex.bump(BOM.len_utf8());
+    }
+    lex
+}
+
 /// Runs logos over `text`: every token or error with its byte range, in order.
 pub fn raw_tokens(text: &str) -> Vec<(Result<Token<'_>, LexError>, std::ops::Range<usize>)> {
-    Token::lexer(text).spanned().collect()
+    lexer(text).spanned().collect()
 }
 
 #[cfg(test)]

@@ -1,5 +1,6 @@
 //! The `carvec` binary's commands and the files around it: `check` and `cuts`, `demos
-//! synth`, `explain`, `preview`, the editor files and the documentation's links.
+//! synth`, `explain`, `preview`, `watch`, the command line's conventions, the editor
+//! files and the documentation's links.
 //!
 //! One integration-test crate of several (see `docs/architecture.md`, "Tests"): each file
 //! here is a module, so they build and link as one binary.
@@ -7,9 +8,11 @@
 mod common;
 
 mod check_cuts;
+mod conventions;
 mod demos;
 mod docs_links;
 mod editors;
 mod explain;
 mod hostile;
 mod preview;
+mod watch;

@@ -138,3 +138,17 @@ fn unknown_characters_are_errors() {
     assert_eq!(toks("@"), vec![Err(LexError::Unexpected)]);
     assert_eq!(toks("&"), vec![Err(LexError::Unexpected)]);
 }
+
+#[test]
+fn a_byte_order_mark_at_the_start_is_skipped() {
+    let text = "\u{feff}let x = 1";
+    let raw = raw_tokens(text);
+    assert_eq!(
+        raw[0],
+        (Ok(Token::Let), 3..6),
+        "spans stay offsets into the text"
+    );
+    assert_eq!(raw.len(), 4);
+    // Anywhere else it is not a token.
+    assert!(toks("let \u{feff}x").iter().any(Result::is_err));
+}
