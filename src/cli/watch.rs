@@ -24,7 +24,7 @@ use crate::diag::{json, Diagnostic};
 use clap::Args;
 use notify_debouncer_mini::notify::RecursiveMode;
 use notify_debouncer_mini::{new_debouncer, DebounceEventResult};
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::mpsc;
@@ -105,6 +105,9 @@ pub fn run(args: WatchArgs) -> ExitCode {
     };
     let mut watched = Watched::default();
     let mut last: Option<String> = None;
+    // What the files held when the build started (a file an editor was still writing
+    // when a build read it is seen to change again afterwards).
+    let mut read = watched.contents();
     let mut report = once();
     for n in 1.. {
         let key = shown_key(&report.diagnostics, &report);
@@ -136,17 +139,20 @@ pub fn run(args: WatchArgs) -> ExitCode {
             );
         }
         // A save that changed nothing (or a second event of the same save) builds
-        // nothing.
-        let mut seen = watched.contents();
+        // nothing. Files first found by this build count as read now.
+        let mut seen = std::mem::take(&mut read);
+        for (f, bytes) in watched.contents() {
+            seen.entry(f).or_insert(bytes);
+        }
         loop {
             if !wait_for_change(&rx, &watched) {
                 return ExitCode::from(USAGE);
             }
             let now = watched.contents();
             if now != seen {
+                read = now;
                 break;
             }
-            seen = now;
         }
         report = once();
     }
@@ -220,8 +226,11 @@ impl Watched {
     }
 
     /// The bytes of every watched file (`None` for one that cannot be read now).
-    fn contents(&self) -> Vec<Option<Vec<u8>>> {
-        self.files.iter().map(|f| std::fs::read(f).ok()).collect()
+    fn contents(&self) -> BTreeMap<PathBuf, Option<Vec<u8>>> {
+        self.files
+            .iter()
+            .map(|f| (f.clone(), std::fs::read(f).ok()))
+            .collect()
     }
 
     /// True when an event at `path` is about a watched file.
