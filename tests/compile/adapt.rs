@@ -92,8 +92,12 @@ fn plane_offset_lowers_the_path_and_tool_tilt_steepens_it() {
 
 #[test]
 fn unknown_skill_override_is_reported() {
+    // With a library file the front end cannot check the name (with the built-in one
+    // it does: tests/ui/eval_unknown_skill.carve); adapting finds it.
     let d = drawing(&format!(
-        "{HEADER}cut line from (0, 0) to (30, 0) with skill=gouge_push\n"
+        "{HEADER}skills \"{}/stdlib/skills/default.json\"\n\
+         cut line from (0, 0) to (30, 0) with skill=gouge_push\n",
+        env!("CARGO_MANIFEST_DIR")
     ));
     let e = adapt_cut(&d.cuts[0], 0, &d.settings, builtin_model()).unwrap_err();
     assert_eq!(e, AdaptError::UnknownSkill("gouge_push".into()));
