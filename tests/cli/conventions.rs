@@ -4,36 +4,10 @@
 //! mean", a missing output folder is named, `--message-format json` on every command
 //! that reports diagnostics.
 
-use crate::common::carvec;
-use std::io::Write;
-use std::process::{Command, Stdio};
+use crate::common::{carvec, carvec_with};
 
 /// A small program that compiles.
 const PROGRAM: &str = "units mm\ncut line from (0, 0) to (30, 0)\n";
-
-/// Runs `carvec` with `args`, `stdin` as its standard input and `env` set.
-fn carvec_with(args: &[&str], stdin: &str, env: &[(&str, &str)]) -> (i32, Vec<u8>, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_carvec"))
-        .args(args)
-        .envs(env.iter().copied())
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("carvec runs");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code().expect("an exit code"),
-        out.stdout,
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 #[test]
 fn dash_reads_the_program_from_stdin_and_writes_to_stdout() {

@@ -1,9 +1,7 @@
 //! `carvec fmt`: in place (only files that change, permissions kept), `--check`, `-`
 //! from stdin, and a file with syntax errors refused with its diagnostics.
 
-use super::common::carvec;
-use std::io::Write;
-use std::process::{Command, Stdio};
+use super::common::{carvec, carvec_with};
 
 const MESSY: &str = "units mm\nlet   w=50mm // width\ncut line from (8,7) to (8+w,7)\n";
 const TIDY: &str = "units mm\nlet w = 50mm // width\ncut line from (8, 7) to (8 + w, 7)\n";
@@ -69,19 +67,7 @@ fn a_file_with_syntax_errors_is_refused_with_its_diagnostics() {
 
 #[test]
 fn a_dash_formats_standard_input_to_standard_output() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_carvec"))
-        .args(["fmt", "-"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("carvec runs");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(MESSY.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert_eq!(out.status.code(), Some(0));
-    assert_eq!(String::from_utf8(out.stdout).unwrap(), TIDY);
+    let (code, out, _) = carvec_with(&["fmt", "-"], MESSY, &[]);
+    assert_eq!(code, 0);
+    assert_eq!(String::from_utf8(out).unwrap(), TIDY);
 }

@@ -323,7 +323,6 @@ pub struct Tracker<'r> {
     dt: f64,
     mode: SelfMotion,
     guide: Option<&'r Planned>,
-    tol: Option<Tolerance>,
     trig: Trig,
     anchor: Q,
     prev: Q,
@@ -345,7 +344,6 @@ impl<'r> Tracker<'r> {
             dt,
             mode,
             guide: None,
-            tol: None,
             trig: Trig::fresh(),
             anchor: start,
             prev: start,
@@ -360,7 +358,6 @@ impl<'r> Tracker<'r> {
     pub fn guided(robot: &'r RobotConfig, planned: &'r Planned, dt: f64) -> Self {
         Tracker {
             guide: Some(planned),
-            tol: Some(FOLLOW_TOLERANCE),
             trig: Trig::carried(),
             ..Tracker::new(robot, planned.joints.start, dt, planned.joints.mode)
         }
@@ -416,9 +413,15 @@ impl<'r> Tracker<'r> {
         let arm = self.robot.arm;
         let tool = &self.robot.tool;
         let trig = &mut self.trig;
-        let mut solve = |near: &Q, bias: &Q| match self.tol {
-            Some(tol) => arm.solve_near_within(target, tool, near, bias, tol, trig),
-            None => arm.solve_near(target, tool, near, bias),
+        // A guided tracker follows the output samples: to the follow tolerance, with the
+        // joint sines carried; a plan's coarse path to the arm's own tolerance.
+        let guided = self.guide.is_some();
+        let mut solve = |near: &Q, bias: &Q| {
+            if guided {
+                arm.solve_near_within(target, tool, near, bias, FOLLOW_TOLERANCE, trig)
+            } else {
+                arm.solve_near(target, tool, near, bias)
+            }
         };
         // Without the self-motion if the step with it does not converge.
         let q = solve(&guess, &bias)
