@@ -76,6 +76,13 @@ pub trait Arm: Send + Sync {
     fn reach_radius(&self) -> f64 {
         f64::INFINITY
     }
+    /// Per joint, an upper bound (m) on the distance from the joint's axis to any point
+    /// of the arm it moves, up to the flange: turning the joints by `dq` moves no point
+    /// of the arm farther than `sum r_i |dq_i|`. Each at most
+    /// [`reach_radius`](Arm::reach_radius), which they all are unless an arm gives more.
+    fn reach_radii(&self) -> Q {
+        [self.reach_radius(); MAX_DOF]
+    }
     /// [`Arm::link_points`] and [`Arm::flange`] together, for arms that get both from
     /// one forward kinematics.
     fn links_and_flange(&self, q: &Q) -> (Vec<[f64; 3]>, Raw) {
@@ -117,6 +124,11 @@ pub trait Arm: Send + Sync {
     /// in this solve, as far as the null space allows (ignored by non-redundant arms);
     /// callers pass a posture a small step from `near` for a gradual pull.
     fn solve_near(&self, target: &Raw, tool: &Raw, near: &Q, bias: &Q) -> Option<Q>;
+    /// The tolerance [`solve_near`](Arm::solve_near) solves to, where the arm's solve is
+    /// numerical (closed-form solves are exact: zero).
+    fn solve_tolerance(&self) -> Tolerance {
+        Tolerance { pos: 0.0, rot: 0.0 }
+    }
     /// [`solve_near`](Arm::solve_near) to within `tol` instead of the arm's own (tighter)
     /// tolerance, where the arm's solve is numerical, with the joint angles' sines and
     /// cosines carried in `trig` from the solve before; closed-form solves are exact and

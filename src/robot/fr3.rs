@@ -146,8 +146,18 @@ fn dh_step(t: &Raw, row: &DhRow, twist: (f64, f64), theta: f64) -> Raw {
 fn dh_step_sc(t: &Raw, row: &DhRow, (sa, ca): (f64, f64), (st, ct): (f64, f64)) -> Raw {
     let col = |j: usize| [t.r[0][j], t.r[1][j], t.r[2][j]];
     let (c0, c1, c2) = (col(0), col(1), col(2));
-    let u: [f64; 3] = std::array::from_fn(|i| ca * c1[i] + sa * c2[i]);
-    let v: [f64; 3] = std::array::from_fn(|i| ca * c2[i] - sa * c1[i]);
+    let neg = |c: [f64; 3]| c.map(|x| -x);
+    // The FR3's twists are 0 and ±90°: their columns are the old ones, swapped and
+    // negated (the same values the products give, without them).
+    let (u, v): ([f64; 3], [f64; 3]) = match ((sa, ca), (-sa, ca)) {
+        ((0.0, 1.0), _) => (c1, c2),
+        ((1.0, 0.0), _) => (c2, neg(c1)),
+        (_, (1.0, 0.0)) => (neg(c2), c1),
+        _ => (
+            std::array::from_fn(|i| ca * c1[i] + sa * c2[i]),
+            std::array::from_fn(|i| ca * c2[i] - sa * c1[i]),
+        ),
+    };
     Raw {
         r: std::array::from_fn(|i| [ct * c0[i] + st * u[i], ct * u[i] - st * c0[i], v[i]]),
         p: std::array::from_fn(|i| t.p[i] + row.a * c0[i] + row.d * v[i]),
@@ -169,10 +179,11 @@ pub fn frames_from_trig(sc: &[(f64, f64); DOF]) -> ([Raw; DOF], Raw) {
         t = dh_step_sc(&t, row, TWIST[i], sc[i]);
         out[i] = t;
     }
-    let flange = t.mul(&Raw {
-        r: Raw::IDENTITY.r,
-        p: [0.0, 0.0, FLANGE_D],
-    });
+    // The flange sits FLANGE_D along the last frame's z axis.
+    let flange = Raw {
+        r: t.r,
+        p: std::array::from_fn(|i| t.p[i] + t.r[i][2] * FLANGE_D),
+    };
     (out, flange)
 }
 
@@ -181,6 +192,17 @@ pub fn frames_from_trig(sc: &[(f64, f64); DOF]) -> ([Raw; DOF], Raw) {
 /// (each axis passes through its joint's origin, which lies on that chain).
 pub fn chain_length() -> f64 {
     DH[1..].iter().map(|r| r.a.abs() + r.d.abs()).sum::<f64>() + FLANGE_D
+}
+
+/// Length (m) of the chain from joint `j`'s origin (0-based) through the later joints'
+/// origins to the flange: no point of the arm that joint `j` moves, up to the flange, is
+/// farther than this from its axis. `joint_chain_length(0)` is [`chain_length`].
+pub fn joint_chain_length(j: usize) -> f64 {
+    DH[(j + 1).min(DOF)..]
+        .iter()
+        .map(|r| r.a.abs() + r.d.abs())
+        .sum::<f64>()
+        + FLANGE_D
 }
 
 /// Forward kinematics: the flange pose `O_T_F` in the base frame.
@@ -255,12 +277,52 @@ mod tests {
             }
             t = want;
         }
+        // A twist other than the FR3's (the general products).
+        let row = DhRow {
+            a: 0.05,
+            d: 0.2,
+            alpha: 0.4,
+        };
+        let want = t.mul(&row_matrix(&row, 1.1));
+        let got = dh_step(&t, &row, row.alpha.sin_cos(), 1.1);
+        for k in 0..3 {
+            assert!((want.p[k] - got.p[k]).abs() < 1e-14);
+            for j in 0..3 {
+                assert!((want.r[k][j] - got.r[k][j]).abs() < 1e-14);
+            }
+        }
     }
 
     #[test]
     fn the_chain_is_as_long_as_robots_md_says() {
         // docs/robots.md quotes 1.06 m (the cell check's motion bound).
         assert!((chain_length() - 1.06).abs() < 1e-12, "{}", chain_length());
+    }
+
+    #[test]
+    fn turning_a_joint_moves_no_point_farther_than_its_chain_length_allows() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let points = |q: &Joints| -> Vec<[f64; 3]> {
+            let (frames, flange) = frames_raw(q);
+            frames.iter().map(|f| f.p).chain([flange.p]).collect()
+        };
+        let mut worst: f64 = 0.0;
+        for _ in 0..2000 {
+            let q: Joints = std::array::from_fn(|i| rng.random_range(Q_MIN[i]..Q_MAX[i]));
+            let dq: Joints = std::array::from_fn(|_| rng.random_range(-0.3..0.3));
+            let q2: Joints = std::array::from_fn(|i| q[i] + dq[i]);
+            let bound: f64 = (0..DOF).map(|j| joint_chain_length(j) * dq[j].abs()).sum();
+            for (a, b) in points(&q).iter().zip(points(&q2)) {
+                let d = (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
+                assert!(d <= bound + 1e-12, "{d} > {bound} at {q:?} + {dq:?}");
+                worst = worst.max(d / bound);
+            }
+        }
+        // The bound is not loose by orders of magnitude.
+        assert!(worst > 0.5, "{worst}");
+        assert_eq!(joint_chain_length(0), chain_length());
+        assert_eq!(joint_chain_length(DOF - 1), FLANGE_D);
     }
 
     #[test]

@@ -188,6 +188,16 @@ impl Arm for Fr3 {
         fr3::chain_length()
     }
 
+    fn reach_radii(&self) -> Q {
+        std::array::from_fn(|j| {
+            if j < DOF {
+                fr3::joint_chain_length(j)
+            } else {
+                0.0
+            }
+        })
+    }
+
     fn links_and_flange(&self, q: &Q) -> (Vec<[f64; 3]>, Raw) {
         let (frames, flange) = fr3::frames_raw(&to7(q));
         // Frames 3 (elbow), 4, 5 (forearm), 6 and 7 (wrist), then the flange; frames 1
@@ -268,6 +278,10 @@ impl Arm for Fr3 {
             SOLVE_TOLERANCE,
             &mut Trig::fresh(),
         )
+    }
+
+    fn solve_tolerance(&self) -> Tolerance {
+        SOLVE_TOLERANCE
     }
 
     fn solve_near_within(

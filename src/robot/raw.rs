@@ -95,40 +95,64 @@ pub fn rotation_error(a: &M3, b: &M3) -> V3 {
 
 /// Solves `a x = b` for a symmetric positive-definite 6x6 `a` (Cholesky); `None` if
 /// `a` is not positive definite.
+// The written-out sums include the empty ones (`0..0`, `6..6`).
+#[allow(clippy::reversed_empty_ranges)]
 pub fn solve_spd6(a: &[[f64; 6]; 6], b: &[f64; 6]) -> Option<[f64; 6]> {
+    // Written out entry by entry (a continuation solve runs this for every output
+    // sample): with constant bounds every inner sum unrolls. The sums run in the order of
+    // the textbook loops, `s = a_ij - sum_{k<j} l_ik l_jk`.
     let mut l = [[0.0; 6]; 6];
-    for i in 0..6 {
-        for j in 0..=i {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
+    macro_rules! entry {
+        ($i:literal, $j:literal) => {{
+            let mut s = a[$i][$j];
+            for k in 0..$j {
+                s -= l[$i][k] * l[$j][k];
             }
-            if i == j {
+            if $i == $j {
                 if s <= 0.0 {
                     return None;
                 }
-                l[i][i] = s.sqrt();
+                l[$i][$i] = s.sqrt();
             } else {
-                l[i][j] = s / l[j][j];
+                l[$i][$j] = s / l[$j][$j];
             }
-        }
+        }};
     }
+    macro_rules! row {
+        ($i:literal: $($j:literal)*) => {{ $(entry!($i, $j);)* }};
+    }
+    row!(0: 0);
+    row!(1: 0 1);
+    row!(2: 0 1 2);
+    row!(3: 0 1 2 3);
+    row!(4: 0 1 2 3 4);
+    row!(5: 0 1 2 3 4 5);
     let mut y = [0.0; 6];
-    for i in 0..6 {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * y[k];
-        }
-        y[i] = s / l[i][i];
+    macro_rules! forward {
+        ($($i:literal)*) => {{
+            $(
+                let mut s = b[$i];
+                for k in 0..$i {
+                    s -= l[$i][k] * y[k];
+                }
+                y[$i] = s / l[$i][$i];
+            )*
+        }};
     }
+    forward!(0 1 2 3 4 5);
     let mut x = [0.0; 6];
-    for i in (0..6).rev() {
-        let mut s = y[i];
-        for k in i + 1..6 {
-            s -= l[k][i] * x[k];
-        }
-        x[i] = s / l[i][i];
+    macro_rules! back {
+        ($($i:literal)*) => {{
+            $(
+                let mut s = y[$i];
+                for k in $i + 1..6 {
+                    s -= l[k][$i] * x[k];
+                }
+                x[$i] = s / l[$i][$i];
+            )*
+        }};
     }
+    back!(5 4 3 2 1 0);
     Some(x)
 }
 
@@ -169,6 +193,29 @@ mod tests {
         for i in 0..6 {
             let r: f64 = (0..6).map(|j| a[i][j] * x[j]).sum();
             assert!((r - [1.0, 2.0, 3.0, 4.0, 5.0, 6.0][i]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_cholesky_solve_matches_nalgebra_and_refuses_indefinite_matrices() {
+        use nalgebra::{Matrix6, Vector6};
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..500 {
+            let m = Matrix6::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let spd = m * m.transpose() + Matrix6::identity() * 1e-3;
+            let a: [[f64; 6]; 6] = std::array::from_fn(|i| std::array::from_fn(|j| spd[(i, j)]));
+            let b: [f64; 6] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+            let x = solve_spd6(&a, &b).expect("positive definite");
+            let want = spd.cholesky().unwrap().solve(&Vector6::from_row_slice(&b));
+            let scale = want.norm().max(1.0);
+            for i in 0..6 {
+                assert!((x[i] - want[i]).abs() < 1e-9 * scale, "{x:?} {want}");
+            }
+            // Made indefinite by a negative direction.
+            let bad = spd - Matrix6::identity() * (spd.symmetric_eigenvalues().min() + 0.1);
+            let a: [[f64; 6]; 6] = std::array::from_fn(|i| std::array::from_fn(|j| bad[(i, j)]));
+            assert_eq!(solve_spd6(&a, &b), None);
         }
     }
 }

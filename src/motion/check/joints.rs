@@ -18,7 +18,7 @@
 
 use super::{par_ranges, Finding, IssueKind};
 use crate::motion::joints::cell::{Obstacle, CLEARANCE};
-use crate::motion::joints::moves::tool_points;
+use crate::motion::joints::moves::{moved_at_most, tool_points};
 use crate::motion::joints::RobotConfig;
 use crate::motion::Sample;
 use crate::robot::arm::Q;
@@ -75,9 +75,9 @@ impl<'a> JointChecks<'a> {
         // Per sample: finite, within the position limits, clear of the cell. The cell is
         // measured again only once the bodies may have moved as far as they were from
         // coming too close at the last measurement: a point of the arm moves at most
-        // `reach_radius * sum |dq_i|`, the tool's points at most that plus the TCP's own
-        // motion.
-        let reach = robot.arm.reach_radius();
+        // `sum r_i |dq_i|` (the arm's reach radii), the tool's points at most that plus
+        // the TCP's own motion.
+        let radii = robot.arm.reach_radii();
         let mut out = par_ranges(block.len(), |r| {
             let mut out = Vec::new();
             // Motion left before a body may come too close, and the last sample's joints
@@ -103,9 +103,9 @@ impl<'a> JointChecks<'a> {
                 }
                 let tcp = [s.pose.position.x, s.pose.position.y, s.pose.position.z];
                 if let Some((q0, p0)) = last {
-                    let turned: f64 = (0..dof).map(|j| (s.joints[j] - q0[j]).abs()).sum();
+                    let turned = moved_at_most(&radii, &s.joints, &q0, dof);
                     let shifted = (0..3).map(|k| (tcp[k] - p0[k]).powi(2)).sum::<f64>();
-                    let moved = reach * turned + shifted.sqrt();
+                    let moved = turned + shifted.sqrt();
                     // Without a bound (an infinite radius) every sample is measured.
                     slack = if moved.is_finite() {
                         slack - moved

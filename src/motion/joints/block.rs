@@ -344,7 +344,7 @@ impl<'r> Tracker<'r> {
             dt,
             mode,
             guide: None,
-            trig: Trig::fresh(),
+            trig: Trig::carried(),
             anchor: start,
             prev: start,
             before: None,
@@ -358,7 +358,6 @@ impl<'r> Tracker<'r> {
     pub fn guided(robot: &'r RobotConfig, planned: &'r Planned, dt: f64) -> Self {
         Tracker {
             guide: Some(planned),
-            trig: Trig::carried(),
             ..Tracker::new(robot, planned.joints.start, dt, planned.joints.mode)
         }
     }
@@ -413,16 +412,15 @@ impl<'r> Tracker<'r> {
         let arm = self.robot.arm;
         let tool = &self.robot.tool;
         let trig = &mut self.trig;
-        // A guided tracker follows the output samples: to the follow tolerance, with the
-        // joint sines carried; a plan's coarse path to the arm's own tolerance.
-        let guided = self.guide.is_some();
-        let mut solve = |near: &Q, bias: &Q| {
-            if guided {
-                arm.solve_near_within(target, tool, near, bias, FOLLOW_TOLERANCE, trig)
-            } else {
-                arm.solve_near(target, tool, near, bias)
-            }
+        // A guided tracker follows the output samples, to the follow tolerance; a plan's
+        // coarse path is solved to the arm's own tolerance. Both carry the joint sines
+        // from solve to solve.
+        let tol = match self.guide {
+            Some(_) => FOLLOW_TOLERANCE,
+            None => arm.solve_tolerance(),
         };
+        let mut solve =
+            |near: &Q, bias: &Q| arm.solve_near_within(target, tool, near, bias, tol, trig);
         // Without the self-motion if the step with it does not converge.
         let q = solve(&guess, &bias)
             .or_else(|| solve(&bias, &bias))
@@ -621,6 +619,7 @@ fn follow(
     let limits = robot.arm.limits();
     let n = robot.dof();
     let mut tracker = Tracker::new(robot, *start, dt, mode);
+    let mut watch = super::moves::CellWatch::new(robot);
     let duration = times.last().copied().unwrap_or(0.0);
     let (mut margin, mut margin_joint) = robot.margin_of(start);
     let mut prev = *start;
@@ -667,7 +666,7 @@ fn follow(
         if m < margin {
             (margin, margin_joint) = (m, j);
         }
-        if let Some((distance, obstacle, _)) = super::moves::cell_approach(robot, &q) {
+        if let Some((distance, obstacle, _)) = watch.approach(&q) {
             return Err(BlockFailure::Collision {
                 t,
                 obstacle,

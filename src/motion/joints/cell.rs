@@ -149,7 +149,18 @@ impl Cell {
     /// by less than this is reported, so a check may skip samples while the bodies'
     /// motion since the last full check stays below it.
     pub fn free_distance(&self, links: &[[f64; 3]], tool: &[[f64; 3]]) -> f64 {
-        let c = CLEARANCE;
+        self.free_distance_within(links, tool, CLEARANCE)
+    }
+
+    /// [`Cell::free_distance`] as [`Cell::approach_within`] judges it with `clearance`
+    /// (the board's rectangle is grown by [`CLEARANCE`] in both).
+    pub fn free_distance_within(
+        &self,
+        links: &[[f64; 3]],
+        tool: &[[f64; 3]],
+        clearance: f64,
+    ) -> f64 {
+        let c = clearance;
         // The column's region: below its top, within its radius plus the clearance.
         let column = |p: &[f64; 3]| {
             let out = p[0].hypot(p[1]) - (COLUMN_RADIUS + c);
@@ -169,7 +180,8 @@ impl Cell {
                 let (dx, dy) = (p[0] - b.origin[0], p[1] - b.origin[1]);
                 let u = dx * b.x_axis[0] + dy * b.x_axis[1];
                 let v = -dx * b.x_axis[1] + dy * b.x_axis[0];
-                let outside = |x: f64, size: f64| (-c - x).max(x - size - c).max(0.0);
+                let g = CLEARANCE;
+                let outside = |x: f64, size: f64| (-g - x).max(x - size - g).max(0.0);
                 let across = outside(u, b.size[0]).hypot(outside(v, b.size[1]));
                 across.hypot((p[2] - self.surface_z - c).max(0.0))
             })
@@ -232,11 +244,17 @@ mod tests {
             ]
         };
         let (mut clear, mut close) = (0, 0);
-        for _ in 0..20_000 {
+        for k in 0..20_000 {
+            // Half the cases with the checks' clearance, half with the planner's.
+            let c = if k % 2 == 0 {
+                CLEARANCE
+            } else {
+                PLAN_CLEARANCE
+            };
             let links = [point(&mut rng), point(&mut rng)];
             let tool = [point(&mut rng)];
-            let free = cell.free_distance(&links, &tool);
-            if cell.approach(&links, &tool).is_some() {
+            let free = cell.free_distance_within(&links, &tool, c);
+            if cell.approach_within(&links, &tool, c).is_some() {
                 assert_eq!(free, 0.0, "{links:?} {tool:?}");
                 close += 1;
                 continue;
@@ -251,7 +269,7 @@ mod tests {
             let links2 = links.map(|p| moved(&p, &mut rng));
             let tool2 = tool.map(|p| moved(&p, &mut rng));
             assert_eq!(
-                cell.approach(&links2, &tool2),
+                cell.approach_within(&links2, &tool2, c),
                 None,
                 "{links:?} {tool:?} {free}"
             );

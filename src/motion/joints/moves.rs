@@ -81,6 +81,85 @@ pub fn hits_cell(robot: &RobotConfig, q: &Q) -> bool {
     cell_approach(robot, q).is_some()
 }
 
+/// Per joint, the bound (m) on the distance from its axis of any checked point it moves:
+/// the arm's reach radii ([`crate::robot::arm::Arm::reach_radii`]) plus the tool's length
+/// (the flange-to-TCP distance), since the tool's points hang that far from the flange.
+pub fn tool_radii(robot: &RobotConfig) -> Q {
+    let tool = robot.tool.p;
+    let length = (tool[0] * tool[0] + tool[1] * tool[1] + tool[2] * tool[2]).sqrt();
+    robot.arm.reach_radii().map(|r| r + length)
+}
+
+/// The bound (m) on how far turning the first `dof` joints from `from` to `to` moves a
+/// point within `radii` of the axes: `sum r_i |dq_i|` (a rotation by `θ` moves a point at
+/// distance `r` from its axis by `2 r sin(θ/2) <= r |θ|`, one joint after the other).
+pub fn moved_at_most(radii: &Q, to: &Q, from: &Q, dof: usize) -> f64 {
+    (0..dof).map(|i| radii[i] * (to[i] - from[i]).abs()).sum()
+}
+
+/// [`cell_approach`] along a path of postures, measured again only once the bodies may
+/// have moved as far as they were from coming within the clearance
+/// ([`super::cell::Cell::free_distance_within`]): every checked point (the link points,
+/// the tool's edge and the middle of its shaft) that joint `i` moves lies within the
+/// joint's reach radius ([`crate::robot::arm::Arm::reach_radii`]) plus the tool's length
+/// of its axis, so turning the joints by `dq` moves none of them farther than
+/// `sum r_i |dq_i|`. The answers are those of [`cell_approach`] at every posture; only
+/// the work differs.
+pub struct CellWatch<'r> {
+    robot: &'r RobotConfig,
+    /// Per joint, the bound on the distance of a checked point it moves from its axis
+    /// (m; infinite for an arm without reach radii: every posture measured).
+    radii: Q,
+    /// Motion left before a body may come within the clearance (m).
+    slack: f64,
+    /// The posture last asked about.
+    last: Option<Q>,
+    /// Postures measured so far.
+    measured: usize,
+}
+
+impl<'r> CellWatch<'r> {
+    /// A watch for `robot` with nothing measured yet.
+    pub fn new(robot: &'r RobotConfig) -> Self {
+        CellWatch {
+            robot,
+            radii: tool_radii(robot),
+            slack: f64::NEG_INFINITY,
+            last: None,
+            measured: 0,
+        }
+    }
+
+    /// What posture `q` brings within the planner's clearance of the cell, as
+    /// [`cell_approach`] says.
+    pub fn approach(&mut self, q: &Q) -> Option<Approach> {
+        if let Some(last) = self.last.replace(*q) {
+            let moved = moved_at_most(&self.radii, q, &last, self.robot.dof());
+            self.slack = if moved.is_finite() {
+                self.slack - moved
+            } else {
+                f64::NEG_INFINITY
+            };
+        }
+        if self.slack > 0.0 {
+            return None;
+        }
+        self.measured += 1;
+        let robot = self.robot;
+        let (links, flange) = robot.arm.links_and_flange(q);
+        let tool = tool_points(&links, flange.mul(&robot.tool).p);
+        self.slack = robot
+            .cell
+            .free_distance_within(&links, &tool, PLAN_CLEARANCE);
+        robot.cell.approach_within(&links, &tool, PLAN_CLEARANCE)
+    }
+
+    /// How many of the postures asked about were measured.
+    pub fn measured(&self) -> usize {
+        self.measured
+    }
+}
+
 impl JointMove {
     /// The move from `qa` to `qb` with the least duration within the bounds (at least
     /// `min` s), and its sweep.
@@ -125,17 +204,18 @@ impl JointMove {
 pub fn sweep(robot: &RobotConfig, qa: &Q, qb: &Q) -> Sweep {
     let at = |s: f64| -> Q { std::array::from_fn(|i| qa[i] + (qb[i] - qa[i]) * s) };
     let mut prev = robot.tcp(qa);
+    let mut watch = CellWatch::new(robot);
     let mut out = Sweep {
         lowest_tcp: prev.p[2],
         max_dp: 0.0,
         max_dr: 0.0,
-        hits_cell: hits_cell(robot, qa),
+        hits_cell: watch.approach(qa).is_some(),
     };
     let ds = 1.0 / PROBES as f64;
     for k in 1..=PROBES {
         let q = at(k as f64 * ds);
         let cur = robot.tcp(&q);
-        out.hits_cell |= hits_cell(robot, &q);
+        out.hits_cell |= watch.approach(&q).is_some();
         let dp = ((0..3).map(|i| (cur.p[i] - prev.p[i]).powi(2)).sum::<f64>()).sqrt();
         let r = rotation_error(&cur.r, &prev.r);
         let dr = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();

@@ -275,3 +275,39 @@ fn a_wound_up_example_is_carried_within_the_joint_speeds() {
     assert!(worst <= 1.0, "joint speed {worst:.2} x the limit");
     assert_no_issues(&traj, &drawing);
 }
+
+#[test]
+fn the_cell_watch_answers_as_a_full_check_at_every_posture() {
+    use super::cell::BoardRect;
+    use super::moves::{cell_approach, CellWatch};
+    use rand::{Rng, SeedableRng};
+    let mut robot = robot(-0.02);
+    robot.cell.board = Some(BoardRect {
+        origin: [0.3, -0.2],
+        x_axis: [1.0, 0.0],
+        size: [0.3, 0.4],
+    });
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let (mut measured, mut close, mut asked) = (0, 0, 0);
+    for walk in 0..40 {
+        let mut q = [0.0, 0.3, 0.0, -2.0, 0.0, 2.3, 0.8];
+        // Steps from fine (a coarse sample) to coarse (a joint-move probe), so that
+        // the walks pass by the board, the table and the column.
+        let size = [0.002, 0.01, 0.05][walk % 3];
+        let mut watch = CellWatch::new(&robot);
+        for _ in 0..400 {
+            for v in q.iter_mut() {
+                *v += rng.random_range(-size..size);
+            }
+            let full = cell_approach(&robot, &q);
+            assert_eq!(watch.approach(&q), full, "walk {walk} at {q:?}");
+            asked += 1;
+            close += usize::from(full.is_some());
+        }
+        measured += watch.measured();
+    }
+    // Both answers come up, and the fine walks skip most measurements.
+    assert!(close > 100 && close < asked - 100, "{close} of {asked}");
+    assert!(measured < asked * 3 / 4, "{measured} of {asked} measured");
+    println!("{close} close, {measured} of {asked} measured");
+}
