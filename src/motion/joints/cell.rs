@@ -26,6 +26,9 @@ pub const CLEARANCE: f64 = 0.02;
 /// per coarse step; carving at 20° brings the flange to about 30 mm of the board).
 pub const PLAN_CLEARANCE: f64 = 0.022;
 
+/// What [`Cell::free_distance_within`] leaves off its distances (m) for rounding.
+const ROUNDING: f64 = 1e-9;
+
 /// What a body came too close to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -161,12 +164,16 @@ impl Cell {
         clearance: f64,
     ) -> f64 {
         let c = clearance;
+        // Lengths by the square root of the sum (`hypot` is several times slower, and
+        // this runs for most samples); the result is made smaller by far more than the
+        // few units in the last place that may differ from `approach_within`'s `hypot`.
+        let len = |a: f64, b: f64| (a * a + b * b).sqrt();
         // The column's region: below its top, within its radius plus the clearance.
         let column = |p: &[f64; 3]| {
-            let out = p[0].hypot(p[1]) - (COLUMN_RADIUS + c);
+            let out = len(p[0], p[1]) - (COLUMN_RADIUS + c);
             let up = p[2] - COLUMN_TOP;
             match (out > 0.0, up > 0.0) {
-                (true, true) => out.hypot(up),
+                (true, true) => len(out, up),
                 (true, false) => out,
                 (false, true) => up,
                 (false, false) => 0.0,
@@ -182,13 +189,15 @@ impl Cell {
                 let v = -dx * b.x_axis[1] + dy * b.x_axis[0];
                 let g = CLEARANCE;
                 let outside = |x: f64, size: f64| (-g - x).max(x - size - g).max(0.0);
-                let across = outside(u, b.size[0]).hypot(outside(v, b.size[1]));
-                across.hypot((p[2] - self.surface_z - c).max(0.0))
+                let across = len(outside(u, b.size[0]), outside(v, b.size[1]));
+                len(across, (p[2] - self.surface_z - c).max(0.0))
             })
         };
         let arm = links.iter().map(|p| column(p).min(table(p)).min(board(p)));
-        arm.chain(tool.iter().map(column))
-            .fold(f64::INFINITY, f64::min)
+        let free = arm
+            .chain(tool.iter().map(column))
+            .fold(f64::INFINITY, f64::min);
+        (free - ROUNDING).max(0.0)
     }
 }
 
