@@ -199,6 +199,11 @@ pub struct Cut {
     pub span: Span,
     /// Pattern calls from the outermost to the innermost.
     pub call_chain: Vec<CallFrame>,
+    /// Which stroke of its `cut` statement's shape this is: 0 for the first, counting
+    /// up for the strokes a long or closed shape is split into (see
+    /// `docs/language/geometry.md`, "Shapes and strokes").
+    #[serde(skip)]
+    pub stroke: usize,
 }
 
 impl Cut {

@@ -41,7 +41,7 @@ codes! {
     MISSING_BLOCK = "E0106", "a `for`, `if`, `pattern` or transform header without `{` on its line";
     ELSE_WITHOUT_IF = "E0107", "an `else` that follows no `if`";
     UNKNOWN_DIRECTION = "E0108", "an arc direction other than `cw` or `ccw`";
-    UNKNOWN_GEOMETRY = "E0109", "a `cut` of something other than `line`, `arc` or `polyline`";
+    UNKNOWN_GEOMETRY = "E0109", "a `cut` of something other than `line`, `arc`, `polyline`, `circle` or `bezier`";
     BAD_UNITS = "E0110", "`units` followed by something other than a length unit";
     UNKNOWN_STATEMENT = "E0111", "a line that starts with a name but is no pattern call";
     POSITIONAL_AFTER_NAMED = "E0112", "a positional argument after a named one";
@@ -62,6 +62,8 @@ codes! {
     DUPLICATE_ARGUMENT = "E0210", "a pattern argument given twice, or too many positional ones";
     DUPLICATE_PATTERN = "E0211", "two patterns with the same name in one file";
     UNKNOWN_FIELD = "E0212", "a point component that does not exist";
+    INDEX_OUT_OF_RANGE = "E0213", "a list index that is not a whole number from 0 to the list's length minus 1";
+    NOT_A_LIST = "E0214", "a `for ... in` or an index `[i]` on a value that is not a list";
     // -- end of names, types and units --
 
     // Geometry and evaluation (eval, geom).
@@ -71,9 +73,10 @@ codes! {
     DIVISION_BY_ZERO = "E0304", "a division or remainder by zero";
     NOT_FINITE = "E0305", "a result that is not a finite number";
     BAD_STEP = "E0306", "a loop step that is zero or points away from the end";
-    DEGENERATE_ARC = "E0307", "an arc with no positive radius, or through two equal points";
+    DEGENERATE_ARC = "E0307", "an arc or circle with no positive radius, or an arc through two equal points";
     DEGENERATE_TRANSFORM = "E0308", "a transform that collapses the drawing (a scale by zero)";
     CUT_OFF_BOARD = "E0309", "a cut whose curve leaves the board (`workpiece size`)";
+    BEZIER_POINTS = "E0310", "a `bezier` whose point count is not 4, 7, 10, ... (3 per segment, plus the start)";
     // -- end of geometry and evaluation --
 
     // Program settings and includes (eval).

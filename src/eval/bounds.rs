@@ -5,7 +5,8 @@
 //! coordinates (x along its width, y along its height), the rectangle `carvec preview`
 //! draws and the joint planner keeps the arm away from. The check is on the drawn curve
 //! (the edge's centre line), exactly: an arc's extreme points count, not only its ends.
-//! Without `workpiece size` there is no board to leave, and nothing is checked.
+//! Without `workpiece size` there is no board to leave, and nothing is checked. A shape
+//! split into strokes is checked whole: one error per `cut` statement.
 
 use super::value::{fmt_number, Number};
 use crate::diag::{codes, Diagnostic};
@@ -28,8 +29,16 @@ pub fn check(settings: &Settings, cuts: &[Cut]) -> Vec<Diagnostic> {
         fmt_number(Number::new(rounded, Dim::LENGTH), settings.units)
     };
     let mut out = Vec::new();
-    for cut in cuts {
-        let b = cut.curve.bounding_box();
+    // One shape at a time: the strokes of one `cut` statement follow each other.
+    let mut k = 0;
+    while k < cuts.len() {
+        let cut = &cuts[k];
+        let mut b = cut.curve.bounding_box();
+        k += 1;
+        while k < cuts.len() && cuts[k].stroke > 0 {
+            b = b.union(&cuts[k].curve.bounding_box());
+            k += 1;
+        }
         // How far past each edge the curve reaches (positive: outside).
         let past = [
             (-b.min[0], "x", b.min[0]),

@@ -58,6 +58,8 @@ pub struct PendingCut {
     pub span: Span,
     /// Pattern calls, outermost first.
     pub chain: Vec<CallFrame>,
+    /// Which stroke of its statement's shape this is (0 for the first).
+    pub stroke: usize,
 }
 
 /// Everything one evaluation works with.

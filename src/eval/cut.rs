@@ -1,18 +1,23 @@
-//! `cut` statements: the curve, its checks, its transform and its overrides.
+//! `cut` statements: the shape, its checks, its transform, its strokes and its overrides.
 //!
-//! The curve is built with the checked constructors of [`Curve`] in the coordinates of
-//! the surrounding transform blocks, then mapped into workpiece coordinates. What a
-//! gouge cannot follow (a zero-length line, an arc whose radius cannot span its chord,
-//! a polyline with fewer than two points, a transform that collapses the drawing) is
-//! reported at the part of the statement that causes it. The `with` overrides are
-//! evaluated here and resolved against the program's `set` defaults at the end.
+//! The shape is built with the checked constructors of [`Curve`] (a Bezier from its
+//! control points) in the coordinates of the surrounding transform blocks, then mapped
+//! into workpiece coordinates and split into skill-sized strokes ([`split`], with the
+//! built-in library's stroke sizes): each stroke is one cut of the drawing, with the
+//! statement's span and overrides. What a gouge cannot follow (a zero-length line, an
+//! arc whose radius cannot span its chord, a circle of no radius, a polyline with fewer
+//! than two points, a Bezier with a wrong number of points, a transform that collapses
+//! the drawing) is reported at the part of the statement that causes it. The `with`
+//! overrides are evaluated here and resolved against the program's `set` defaults at the
+//! end.
 
 use super::context::{Ctx, PendingCut, Stop, R};
 use super::value::{fmt_number, Number, Value};
 use crate::diag::{codes, Diagnostic};
-use crate::geom::{Curve, GeomError, P2};
+use crate::geom::{bezier, split, Affine2, Curve, GeomError, Shape, P2};
+use crate::library::builtin::builtin_strokes;
 use crate::span::{Span, Spanned};
-use crate::syntax::ast::{Expr, ExprKind, Geometry, NamedArg};
+use crate::syntax::ast::{Direction, Expr, ExprKind, Geometry, NamedArg};
 use crate::units::Dim;
 
 fn len(n: f64) -> Number {
@@ -27,21 +32,12 @@ impl Ctx {
         with: &[NamedArg],
         span: Span,
     ) -> R<()> {
-        if self.cuts.len() >= self.limits.max_cuts {
-            let d = Diagnostic::error(
-                codes::TOO_MANY_CUTS,
-                span,
-                format!("the program draws more than {} cuts", self.limits.max_cuts),
-            )
-            .with_help("check the loop bounds and pattern recursion that lead here");
-            return Err(self.abort(d));
-        }
-        let curve = self.curve(geometry);
+        let figure = self.figure(geometry);
         let given = self.overrides(with, "`with`");
-        let (curve, given) = (curve?, given?);
+        let (figure, given) = (figure?, given?);
         let t = self.xf.current();
-        let curve = match curve.transformed(&t) {
-            Ok(c) => c,
+        let shape = match figure.transformed(&t) {
+            Ok(s) => s,
             Err(e) => {
                 let d = match &e {
                     GeomError::ZeroLength { .. } => Diagnostic::error(
@@ -61,12 +57,28 @@ impl Ctx {
                 return Err(self.report(d));
             }
         };
-        self.cuts.push(PendingCut {
-            curve,
-            given,
-            span,
-            chain: self.chain.clone(),
-        });
+        let strokes = split(&shape, builtin_strokes());
+        if self.cuts.len() + strokes.len() > self.limits.max_cuts {
+            let mut d = Diagnostic::error(
+                codes::TOO_MANY_CUTS,
+                span,
+                format!("the program draws more than {} cuts", self.limits.max_cuts),
+            )
+            .with_help("check the loop bounds and pattern recursion that lead here");
+            if strokes.len() > 1 {
+                d = d.with_primary_label(format!("this shape is {} strokes", strokes.len()));
+            }
+            return Err(self.abort(d));
+        }
+        for (stroke, curve) in strokes.into_iter().enumerate() {
+            self.cuts.push(PendingCut {
+                curve,
+                given: given.clone(),
+                span,
+                chain: self.chain.clone(),
+                stroke,
+            });
+        }
         Ok(())
     }
 
@@ -122,6 +134,10 @@ impl Ctx {
                 g.span,
                 format!("a polyline needs at least 2 points, found {found}"),
             ),
+            GeomError::BezierPoints { found } => {
+                Diagnostic::error(codes::BEZIER_POINTS, ends.unwrap_or(g.span), e.to_string())
+                    .with_primary_label(format!("{found} points"))
+            }
             GeomError::NonFinite { what } => Diagnostic::error(
                 codes::NOT_FINITE,
                 g.span,
@@ -138,13 +154,14 @@ impl Ctx {
         self.report(d)
     }
 
-    fn curve(&mut self, g: &Spanned<Geometry>) -> R<Curve> {
+    fn figure(&mut self, g: &Spanned<Geometry>) -> R<Figure> {
         match &g.node {
             Geometry::Line { from, to } => {
                 let p = self.expect_point2(from);
                 let q = self.expect_point2(to);
                 let (p, q) = (p?, q?);
                 Curve::line(P2::from(p), P2::from(q))
+                    .map(Figure::Curve)
                     .map_err(|e| self.geom_error(e, g, None, Some(from.span.to(to.span))))
             }
             Geometry::ArcCenter {
@@ -160,6 +177,7 @@ impl Ctx {
                 let a1 = self.expect_angle(end);
                 let (c, r, a0, a1) = (c?, r?, a0?, a1?);
                 Curve::arc_center(P2::from(c), r, a0, a1, dir.node)
+                    .map(Figure::Curve)
                     .map_err(|e| self.geom_error(e, g, Some(radius), None))
             }
             Geometry::ArcPoints {
@@ -173,25 +191,92 @@ impl Ctx {
                 let r = self.expect_length(radius);
                 let (p, q, r) = (p?, q?, r?);
                 Curve::arc_points(P2::from(p), P2::from(q), r, dir.node)
+                    .map(Figure::Curve)
                     .map_err(|e| self.geom_error(e, g, Some(radius), Some(from.span.to(to.span))))
             }
-            Geometry::Polyline(list) => {
-                let v = self.eval(list)?;
-                let Value::List(items) = v else {
-                    let msg = format!(
-                        "a polyline takes a list of points `[p0, p1, ...]`, found {}",
-                        v.kind()
-                    );
-                    return Err(self.error(codes::WRONG_TYPE, list.span, msg));
-                };
-                let mut pts = Vec::with_capacity(items.len());
-                for (i, it) in items.into_iter().enumerate() {
-                    let p = self.point_of(it, 2, item_span(list, i))?;
-                    pts.push(P2::new(p[0], p[1]));
+            Geometry::Circle {
+                center,
+                radius,
+                start,
+                dir,
+            } => {
+                let c = self.expect_point2(center);
+                let r = self.expect_length(radius);
+                let a = start.as_ref().map(|a| self.expect_angle(a));
+                let (c, r) = (c?, r?);
+                let a = a.transpose()?.unwrap_or(0.0);
+                if r <= 0.0 {
+                    let d = Diagnostic::error(
+                        codes::DEGENERATE_ARC,
+                        radius.span,
+                        "a circle needs a radius greater than zero",
+                    )
+                    .with_primary_label(format!("this is {}", fmt_number(len(r), self.units)))
+                    .with_help("give a radius greater than 0, e.g. `radius 20mm`");
+                    return Err(self.report(d));
                 }
-                Curve::polyline(&pts).map_err(|e| self.geom_error(e, g, None, Some(list.span)))
+                let dir = dir.as_ref().map_or(Direction::Ccw, |d| d.node);
+                Curve::arc_center(P2::from(c), r, a, a, dir)
+                    .map(Figure::Curve)
+                    .map_err(|e| self.geom_error(e, g, Some(radius), None))
+            }
+            Geometry::Polyline(list) => {
+                let pts = self.points(list, "a polyline")?;
+                Curve::polyline(&pts)
+                    .map(Figure::Curve)
+                    .map_err(|e| self.geom_error(e, g, None, Some(list.span)))
+            }
+            Geometry::Bezier(list) => {
+                let pts = self.points(list, "a bezier")?;
+                bezier::segments(&pts)
+                    .map(|_| Figure::Bezier(pts))
+                    .map_err(|e| self.geom_error(e, g, None, Some(list.span)))
             }
             Geometry::Error => Err(Stop::Skip),
+        }
+    }
+
+    /// The points of a list expression, for `what` ("a polyline").
+    fn points(&mut self, list: &Expr, what: &str) -> R<Vec<P2>> {
+        let v = self.eval(list)?;
+        let Value::List(items) = v else {
+            let msg = format!(
+                "{what} takes a list of points `[p0, p1, ...]`, found {}",
+                v.kind()
+            );
+            return Err(self.error(codes::WRONG_TYPE, list.span, msg));
+        };
+        let mut pts = Vec::with_capacity(items.len());
+        for (i, it) in items.into_iter().enumerate() {
+            let p = self.point_of(it, 2, item_span(list, i))?;
+            pts.push(P2::new(p[0], p[1]));
+        }
+        Ok(pts)
+    }
+}
+
+/// What a `cut` draws, in the coordinates of its transform blocks.
+enum Figure {
+    /// A line, an arc (a circle is a full-turn arc) or a polyline.
+    Curve(Curve),
+    /// The control points of a Bezier path.
+    Bezier(Vec<P2>),
+}
+
+impl Figure {
+    /// The shape in workpiece coordinates: curves map as [`Curve::transformed`] says; a
+    /// Bezier maps its control points (an affine map of a Bezier is the Bezier of the
+    /// mapped points) and is fitted with lines and arcs there.
+    fn transformed(&self, t: &Affine2) -> Result<Shape, GeomError> {
+        match self {
+            Figure::Curve(c) => Ok(Shape::of_curve(&c.transformed(t)?)),
+            Figure::Bezier(pts) => {
+                if !t.is_invertible() {
+                    return Err(GeomError::DegenerateTransform);
+                }
+                let mapped: Vec<P2> = pts.iter().map(|p| t.apply(*p)).collect();
+                bezier::fit(&mapped)
+            }
         }
     }
 }

@@ -94,6 +94,7 @@ impl Ctx {
                     }
                 }
             }
+            ExprKind::Index { base, index } => self.index(base, index),
             ExprKind::Error => Err(Stop::Skip),
         }
     }

@@ -261,6 +261,7 @@ impl Ctx {
                 overrides: resolve(&set, &c.given),
                 span: c.span,
                 call_chain: c.chain,
+                stroke: c.stroke,
             });
         }
         let origin = self

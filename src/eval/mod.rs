@@ -23,6 +23,7 @@ mod header;
 mod include;
 pub mod limits;
 mod lint;
+mod list;
 mod pattern;
 pub mod record;
 mod scope;

@@ -102,6 +102,7 @@ impl Ctx {
                 step,
                 body,
             } => self.for_stmt(var, start, end, *inclusive, step.as_ref(), body),
+            StmtKind::ForEach { var, list, body } => self.for_each(var, list, body),
             StmtKind::If {
                 cond,
                 then,

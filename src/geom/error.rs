@@ -35,6 +35,11 @@ pub enum GeomError {
         /// How many points were given.
         found: usize,
     },
+    /// A Bezier path whose control points are not `3k + 1` (k ≥ 1).
+    BezierPoints {
+        /// How many points were given.
+        found: usize,
+    },
     /// A coordinate, radius or angle is NaN or infinite.
     NonFinite {
         /// Which input.
@@ -70,12 +75,28 @@ impl GeomError {
                 "for a full circle use `arc center C radius r from a to a` (same angle)".into(),
             ),
             GeomError::TooFewPoints { .. } => Some("list at least two points: `[p0, p1]`".into()),
+            GeomError::BezierPoints { found } => Some(bezier_help(*found)),
             GeomError::DegenerateTransform => {
                 Some("a `scale` factor of 0 flattens everything inside the block".into())
             }
             GeomError::TooFewSamples { .. } => Some("use `samples=2` or more".into()),
             _ => None,
         }
+    }
+}
+
+/// The help for a Bezier of `found` points: the nearest valid counts.
+fn bezier_help(found: usize) -> String {
+    let below = found.saturating_sub(1) / 3 * 3 + 1;
+    let above = below + 3;
+    if found < 4 {
+        "a segment is `[start, control, control, end]`: 4 points".into()
+    } else {
+        format!(
+            "drop {} point(s) for {below}, or add {} for {above}: each segment after the first adds two control points and an end",
+            found - below,
+            above - found
+        )
     }
 }
 
@@ -96,6 +117,10 @@ impl fmt::Display for GeomError {
             GeomError::TooFewPoints { found } => {
                 write!(f, "a polyline needs at least 2 points, found {found}")
             }
+            GeomError::BezierPoints { found } => write!(
+                f,
+                "a bezier path needs 4, 7, 10, ... points (a start, then two control points and an end per segment), found {found}"
+            ),
             GeomError::NonFinite { what } => write!(f, "{what} is not a finite number"),
             GeomError::DegenerateTransform => {
                 write!(

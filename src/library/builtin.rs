@@ -34,6 +34,12 @@ pub fn builtin_model() -> &'static SkillModel {
     MODEL.get_or_init(|| SkillModel::new(builtin().clone()))
 }
 
+/// The stroke sizes of the built-in library, which the evaluator splits shapes with.
+pub fn builtin_strokes() -> &'static crate::geom::StrokeSizes {
+    static SIZES: OnceLock<crate::geom::StrokeSizes> = OnceLock::new();
+    SIZES.get_or_init(|| super::strokes::stroke_sizes(builtin()))
+}
+
 /// `default` names the built-in library; anything else is a path.
 pub fn load_named(name: &str) -> Result<SkillLibrary, LibraryError> {
     if name == "default" {

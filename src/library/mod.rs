@@ -1,11 +1,13 @@
 //! Skill libraries: the versioned file format, validation, learning and the built-in one.
 //!
 //! [`format`] is the serde schema, [`validate`] loads a file and checks every invariant,
-//! [`learn`] builds a library from demonstrations, [`builtin`] is the embedded default.
+//! [`learn`] builds a library from demonstrations, [`builtin`] is the embedded default,
+//! [`strokes`] reads off the stroke sizes a library knows (for splitting shapes).
 
 pub mod builtin;
 pub mod format;
 pub mod learn;
+pub mod strokes;
 pub mod validate;
 
 pub use format::SkillLibrary;

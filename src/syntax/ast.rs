@@ -141,6 +141,15 @@ pub enum StmtKind {
         /// Loop body.
         body: Block,
     },
+    /// `for p in list { ... }`: the body once per item of a list, in order.
+    ForEach {
+        /// Loop variable, bound to each item.
+        var: Ident,
+        /// The list (any expression that evaluates to one).
+        list: Expr,
+        /// Loop body.
+        body: Block,
+    },
     /// `if cond { ... } else { ... }` (`else if` nests an `If` in the else block).
     If {
         /// Condition (a boolean).
@@ -265,6 +274,20 @@ pub enum Geometry {
     },
     /// `polyline [P0, P1, ...]`
     Polyline(Expr),
+    /// `circle center C radius r [from a] [cw|ccw]`: a full turn starting at angle `a`
+    /// (default `0deg`), counter-clockwise unless `cw`.
+    Circle {
+        /// Centre point.
+        center: Expr,
+        /// Radius.
+        radius: Expr,
+        /// Start angle, if given.
+        start: Option<Expr>,
+        /// Direction, if given.
+        dir: Option<Spanned<Direction>>,
+    },
+    /// `bezier [P0, C1, C2, P1, ...]`: cubic Bezier segments end to end (`3k + 1` points).
+    Bezier(Expr),
     /// Did not parse; already reported.
     Error,
 }
@@ -330,7 +353,7 @@ pub enum ExprKind {
     Var(String),
     /// `(a, b)` a point or vector (2 or 3 components).
     Tuple(Vec<Expr>),
-    /// `[a, b, c]` a list (of points, for polylines).
+    /// `[a, b, c]` a list (of points for polylines and Beziers, or of anything to loop over).
     List(Vec<Expr>),
     /// `f(args)`: a built-in function.
     Call {
@@ -354,6 +377,13 @@ pub enum ExprKind {
         lhs: Box<Expr>,
         /// Right operand.
         rhs: Box<Expr>,
+    },
+    /// `list[i]`: item `i` (from 0) of a list.
+    Index {
+        /// The list.
+        base: Box<Expr>,
+        /// The index, a whole number.
+        index: Box<Expr>,
     },
     /// `p.x`, `p.y`: a component of a point.
     Field {

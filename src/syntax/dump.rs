@@ -116,6 +116,10 @@ fn stmt(out: &mut String, s: &Stmt, depth: usize) {
             );
             block(out, body, depth + 1);
         }
+        StmtKind::ForEach { var, list, body } => {
+            let _ = writeln!(out, "for {} in {} {span}", var.node, expr(list));
+            block(out, body, depth + 1);
+        }
         StmtKind::If {
             cond,
             then,
@@ -214,6 +218,19 @@ fn stmt(out: &mut String, s: &Stmt, depth: usize) {
                     dir.node
                 ),
                 Geometry::Polyline(p) => format!("polyline {}", expr(p)),
+                Geometry::Circle {
+                    center,
+                    radius,
+                    start,
+                    dir,
+                } => format!(
+                    "circle {} {} {} {:?}",
+                    expr(center),
+                    expr(radius),
+                    opt(start),
+                    dir.as_ref().map(|d| d.node)
+                ),
+                Geometry::Bezier(p) => format!("bezier {}", expr(p)),
                 Geometry::Error => "<error>".to_string(),
             };
             let with = if overrides.is_empty() {
@@ -262,6 +279,7 @@ pub fn expr(e: &Expr) -> String {
             format!("({:?} {} {}){span}", op.node, expr(lhs), expr(rhs))
         }
         ExprKind::Field { base, field } => format!("(. {} {}){span}", expr(base), field.node),
+        ExprKind::Index { base, index } => format!("([] {} {}){span}", expr(base), expr(index)),
         ExprKind::Error => format!("<error>{span}"),
     }
 }

@@ -104,6 +104,7 @@ pub fn walk_stmt_head<'ast, V: Visit<'ast> + ?Sized>(v: &mut V, stmt: &'ast Stmt
             v.visit_expr(end);
             step.iter().for_each(|e| v.visit_expr(e));
         }
+        StmtKind::ForEach { list, .. } => v.visit_expr(list),
         StmtKind::If { cond, .. } => v.visit_expr(cond),
         StmtKind::Pattern { params, .. } => params.iter().for_each(|p| v.visit_param(p)),
         StmtKind::Call { name, args, .. } => args.iter().for_each(|a| match a {
@@ -132,6 +133,7 @@ pub fn walk_stmt_head<'ast, V: Visit<'ast> + ?Sized>(v: &mut V, stmt: &'ast Stmt
 pub fn walk_stmt_blocks<'ast, V: Visit<'ast> + ?Sized>(v: &mut V, stmt: &'ast Stmt) {
     match &stmt.node {
         StmtKind::For { body, .. }
+        | StmtKind::ForEach { body, .. }
         | StmtKind::Pattern { body, .. }
         | StmtKind::Transform { body, .. }
         | StmtKind::Block(body) => v.visit_block(body),
@@ -150,6 +152,7 @@ pub fn walk_stmt_blocks<'ast, V: Visit<'ast> + ?Sized>(v: &mut V, stmt: &'ast St
 pub fn blocks_mut(stmt: &mut StmtKind) -> Vec<&mut Block> {
     match stmt {
         StmtKind::For { body, .. }
+        | StmtKind::ForEach { body, .. }
         | StmtKind::Pattern { body, .. }
         | StmtKind::Transform { body, .. }
         | StmtKind::Block(body) => vec![body],
@@ -200,7 +203,16 @@ pub fn walk_geometry<'ast, V: Visit<'ast> + ?Sized>(v: &mut V, geometry: &'ast S
         Geometry::ArcPoints {
             from, to, radius, ..
         } => vec![from, to, radius],
-        Geometry::Polyline(e) => vec![e],
+        Geometry::Polyline(e) | Geometry::Bezier(e) => vec![e],
+        Geometry::Circle {
+            center,
+            radius,
+            start,
+            ..
+        } => [Some(center), Some(radius), start.as_ref()]
+            .into_iter()
+            .flatten()
+            .collect(),
         Geometry::Error => Vec::new(),
     };
     exprs.into_iter().for_each(|e| v.visit_expr(e));
@@ -218,6 +230,10 @@ pub fn walk_expr<'ast, V: Visit<'ast> + ?Sized>(v: &mut V, expr: &'ast Expr) {
             v.visit_expr(rhs);
         }
         ExprKind::Field { base, .. } => v.visit_expr(base),
+        ExprKind::Index { base, index } => {
+            v.visit_expr(base);
+            v.visit_expr(index);
+        }
         ExprKind::Number { .. }
         | ExprKind::Bool(_)
         | ExprKind::Str(_)

@@ -60,7 +60,7 @@ fn kind(s: &StmtKind) -> &'static str {
         StmtKind::Settings { .. } => "settings",
         StmtKind::Use { .. } => "use",
         StmtKind::Let { .. } => "let",
-        StmtKind::For { .. } => "for",
+        StmtKind::For { .. } | StmtKind::ForEach { .. } => "for",
         StmtKind::If { .. } => "if",
         StmtKind::Pattern { .. } => "pattern",
         StmtKind::Call { .. } => "call",

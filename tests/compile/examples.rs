@@ -136,6 +136,7 @@ fn render(d: &Drawing) -> String {
         overrides: s.defaults.clone(),
         span: d.cuts.first().map(|c| c.span).unwrap_or_default(),
         call_chain: vec![],
+        stroke: 0,
     };
     let mut defaults = String::new();
     render_cut(0, &dft, &mut defaults);

@@ -207,7 +207,8 @@ fn expr() -> BoxedStrategy<String> {
                 }),
             (prop::collection::vec(item, 1..4), gap())
                 .prop_map(|(xs, g)| format!("max({}{g})", sep_list(xs, false))),
-            inner.prop_map(|a| format!("({a}).x")),
+            inner.clone().prop_map(|a| format!("({a}).x")),
+            (inner.clone(), inner).prop_map(|(a, i)| format!("({a})[{i}]")),
         ]
     })
     .boxed()
@@ -247,6 +248,17 @@ fn stmt() -> BoxedStrategy<String> {
         (expr(), expr(), expr())
             .prop_map(|(c, r, a)| format!("cut arc center {c} radius {r} from {a} to 0deg cw")),
         expr().prop_map(|e| format!("cut polyline {e}")),
+        expr().prop_map(|e| format!("cut bezier {e}")),
+        (
+            expr(),
+            expr(),
+            prop::option::of(expr()),
+            prop::sample::select(vec!["", " cw", " ccw"])
+        )
+            .prop_map(|(c, r, a, d)| {
+                let from = a.map(|a| format!(" from {a}")).unwrap_or_default();
+                format!("cut circle center {c} radius {r}{from}{d}")
+            }),
         prop::collection::vec(named.clone(), 1..3).prop_map(|w| format!("set {}", w.join(" "))),
         (
             prop::collection::vec(named.clone(), 0..3),
@@ -277,6 +289,7 @@ fn stmt() -> BoxedStrategy<String> {
             prop_oneof![
                 (expr(), expr(), body.clone())
                     .prop_map(|(a, b, bl)| format!("for i in {a}..{b} step 1 {bl}")),
+                (expr(), body.clone()).prop_map(|(a, bl)| format!("for p in {a} {bl}")),
                 (expr(), body.clone(), prop::option::of(body.clone())).prop_map(
                     |(c, t, o)| match o {
                         Some(o) => format!("if {c} {t} else {o}"),

@@ -257,7 +257,7 @@ fn ten_thousand_parameters_and_arguments_evaluate() {
     let params: Vec<String> = (0..n).map(|i| format!("a{i}")).collect();
     let args: Vec<String> = (0..n).map(|i| format!("a{i}={i}")).collect();
     let text = format!(
-        "pattern p({}) {{\ncut line from (0, 0) to (a{} + 1, 0)\n}}\np({})\n",
+        "pattern p({}) {{\ncut line from (0, 0) to (a{} / 1000 + 20, 0)\n}}\np({})\n",
         params.join(", "),
         n - 1,
         args.join(", ")

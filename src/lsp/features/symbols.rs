@@ -209,7 +209,7 @@ fn stmt(doc: &Doc, s: &Stmt, top: bool, out: &mut Vec<Symbol>) {
             c.selection = name.span.range();
             out.push(c);
         }
-        StmtKind::For { body, .. } => {
+        StmtKind::For { body, .. } | StmtKind::ForEach { body, .. } => {
             let children = block(doc, body);
             container(doc, s, body.span.start as usize, children, out);
         }
@@ -263,6 +263,12 @@ fn stmt(doc: &Doc, s: &Stmt, top: bool, out: &mut Vec<Symbol>) {
                     t(dir.span.range())
                 ),
                 Geometry::Polyline(e) => format!("polyline {}", t(e.span.range())),
+                Geometry::Circle { center, radius, .. } => format!(
+                    "circle {} radius {}",
+                    t(center.span.range()),
+                    t(radius.span.range())
+                ),
+                Geometry::Bezier(e) => format!("bezier {}", t(e.span.range())),
                 Geometry::Error => return,
             };
             let line = line_of(doc, s.span.start as usize);

@@ -181,7 +181,7 @@ impl<'ast> Visit<'ast> for Walker<'_> {
                 let global = self.top && self.owner.is_none();
                 self.def(name, DefKind::Let, s.span.end..self.scope_end, global);
             }
-            StmtKind::For { var, body, .. } => {
+            StmtKind::For { var, body, .. } | StmtKind::ForEach { var, body, .. } => {
                 self.def(var, DefKind::LoopVar, body.span.start..body.span.end, false)
             }
             _ => {}

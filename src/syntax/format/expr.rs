@@ -24,7 +24,7 @@ fn precedence(e: &ExprKind) -> u8 {
             BinOp::Mul | BinOp::Div | BinOp::Rem => 5,
         },
         ExprKind::Unary { .. } => 6,
-        ExprKind::Field { .. } => 7,
+        ExprKind::Field { .. } | ExprKind::Index { .. } => 7,
         _ => 8,
     }
 }
@@ -91,7 +91,7 @@ impl<'s> Printer<'s> {
         let first = match &e.node {
             ExprKind::Binary { lhs, .. } => lhs.span.start,
             ExprKind::Unary { op, .. } => op.span.start,
-            ExprKind::Field { base, .. } => base.span.start,
+            ExprKind::Field { base, .. } | ExprKind::Index { base, .. } => base.span.start,
             ExprKind::Call { func, .. } => func.span.start,
             ExprKind::Tuple(_) | ExprKind::Error => return None,
             _ => {
@@ -169,6 +169,12 @@ impl<'s> Printer<'s> {
                 self.expr_in(base, 7),
                 text("."),
                 text(field.node.as_str()),
+            ]),
+            ExprKind::Index { base, index } => concat(vec![
+                self.expr_in(base, 7),
+                text("["),
+                self.expr(index),
+                text("]"),
             ]),
             ExprKind::Error => text(self.slice(e.span.start, e.span.end)),
         }

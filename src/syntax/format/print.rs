@@ -221,6 +221,16 @@ impl<'s> Printer<'s> {
                 }
                 self.then_block(parts, body)
             }
+            StmtKind::ForEach { var, list, body } => {
+                let parts = vec![
+                    text("for "),
+                    self.inline_comments(var.span.start),
+                    text(var.node.as_str()),
+                    text(" in "),
+                    self.expr(list),
+                ];
+                self.then_block(parts, body)
+            }
             StmtKind::If {
                 cond,
                 then,
@@ -366,6 +376,28 @@ impl<'s> Printer<'s> {
                 dir(d.node),
             ],
             Geometry::Polyline(e) => vec![text("polyline "), self.expr(e)],
+            Geometry::Circle {
+                center,
+                radius,
+                start,
+                dir: d,
+            } => {
+                let mut parts = vec![
+                    text("circle center "),
+                    self.expr(center),
+                    text(" radius "),
+                    self.expr(radius),
+                ];
+                if let Some(a) = start {
+                    parts.push(text(" from "));
+                    parts.push(self.expr(a));
+                }
+                if let Some(d) = d {
+                    parts.push(dir(d.node));
+                }
+                parts
+            }
+            Geometry::Bezier(e) => vec![text("bezier "), self.expr(e)],
             Geometry::Error => vec![],
         }
     }

@@ -159,11 +159,11 @@ fn expected_found(
         .with_primary_label("expected `=` here")
         .with_help("settings and overrides are written `name=value`");
     }
-    // Operators can follow any complete expression; listing them hides the real
-    // alternatives ("expected `with` or end of line").
+    // Operators (and an index `[i]`) can follow any complete expression; listing them
+    // hides the real alternatives ("expected `with` or end of line").
     let operators = [
-        "`.`", "`&&`", "`||`", "`+`", "`-`", "`*`", "`/`", "`%`", "`==`", "`!=`", "`<`", "`<=`",
-        "`>`", "`>=`",
+        "`.`", "`[`", "`&&`", "`||`", "`+`", "`-`", "`*`", "`/`", "`%`", "`==`", "`!=`", "`<`",
+        "`<=`", "`>`", "`>=`",
     ];
     let essential: Vec<String> = names
         .iter()

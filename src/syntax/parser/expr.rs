@@ -1,5 +1,5 @@
 //! Expressions (grammar rules `expr`, `atom`): literals, names, points, lists,
-//! built-in calls, field access and the operators, by precedence with chumsky's
+//! built-in calls, field access, indexing and the operators, by precedence with chumsky's
 //! Pratt parser. A broken `( )` or `[ ]` becomes one `Error` expression.
 
 use super::{ident, Ex, In};
@@ -119,7 +119,24 @@ pub(super) fn expr<'a>() -> impl Parser<'a, In<'a>, Expr, Ex<'a>> + Clone {
             )
         };
 
+        let index = expr
+            .clone()
+            .delimited_by(just(Token::LBracket), just(Token::RBracket));
+
         atom.pratt((
+            postfix(
+                power::FIELD,
+                index,
+                |base: Expr, index: Expr, e: &mut chumsky::input::MapExtra<'a, '_, In<'a>, Ex<'a>>| {
+                    Spanned::new(
+                        ExprKind::Index {
+                            base: Box::new(base),
+                            index: Box::new(index),
+                        },
+                        e.span(),
+                    )
+                },
+            ),
             postfix(
                 power::FIELD,
                 just(Token::Dot).ignore_then(ident()),

@@ -1,5 +1,5 @@
-//! `cut` statements and their geometry: `line`, `arc` (two forms), `polyline`
-//! (grammar rules `cut`, `geometry`, `direction`).
+//! `cut` statements and their geometry: `line`, `arc` (two forms), `polyline`,
+//! `circle` and `bezier` (grammar rules `cut`, `geometry`, `direction`).
 
 use super::{ident, kw, named_args, skip_except, Ex, In, Issue};
 use crate::diag::{all_close, codes, did_you_mean};
@@ -9,7 +9,7 @@ use crate::syntax::lexer::Token;
 use chumsky::prelude::*;
 
 /// The geometry words after `cut`.
-const GEOMETRIES: &[&str] = &["line", "arc", "polyline"];
+const GEOMETRIES: &[&str] = &["line", "arc", "polyline", "circle", "bezier"];
 
 /// `cut = "cut" geometry [ "with" named_args ]`
 pub(super) fn cut<'a>(
@@ -31,7 +31,7 @@ pub(super) fn cut<'a>(
         .boxed()
 }
 
-/// `geometry = line | arc_center | arc_points | polyline`
+/// `geometry = line | arc_center | arc_points | polyline | circle | bezier`
 fn geometry<'a>(
     expr: impl Parser<'a, In<'a>, Expr, Ex<'a>> + Clone + 'a,
 ) -> impl Parser<'a, In<'a>, Spanned<Geometry>, Ex<'a>> + Clone {
@@ -79,11 +79,32 @@ fn geometry<'a>(
         });
     let arc = kw("arc").ignore_then(arc_center.or(arc_points));
 
-    let polyline = kw("polyline").ignore_then(expr).map(Geometry::Polyline);
+    let polyline = kw("polyline")
+        .ignore_then(expr.clone())
+        .map(Geometry::Polyline);
 
-    choice((line, arc, polyline, unknown_geometry()))
+    let circle = kw("circle")
+        .ignore_then(kw("center"))
+        .ignore_then(expr.clone())
+        .then_ignore(kw("radius"))
+        .then(expr.clone())
+        .then(kw("from").ignore_then(expr.clone()).or_not())
+        .then(direction().or_not())
+        .map(|(((center, radius), start), dir)| match dir {
+            Some(None) => Geometry::Error,
+            dir => Geometry::Circle {
+                center,
+                radius,
+                start,
+                dir: dir.flatten(),
+            },
+        });
+
+    let bezier = kw("bezier").ignore_then(expr).map(Geometry::Bezier);
+
+    choice((line, arc, polyline, circle, bezier, unknown_geometry()))
         .spanned()
-        .labelled("`line`, `arc` or `polyline`")
+        .labelled("`line`, `arc`, `polyline`, `circle` or `bezier`")
 }
 
 /// A name after `cut` that is no geometry (E0109), with "did you mean".
@@ -96,10 +117,11 @@ fn unknown_geometry<'a>() -> impl Parser<'a, In<'a>, Geometry, Ex<'a>> + Clone {
                 codes::UNKNOWN_GEOMETRY,
                 format!("unknown geometry `{}`", name.node),
             )
-            .label("expected `line`, `arc` or `polyline`");
+            .label("expected `line`, `arc`, `polyline`, `circle` or `bezier`");
             issue = match did_you_mean(&name.node, GEOMETRIES.iter().copied()) {
                 Some(g) => issue.help(format!("did you mean `{g}`?")),
-                None => issue.help("a cut is a `line`, an `arc` or a `polyline`"),
+                None => issue
+                    .help("a cut is a `line`, an `arc`, a `polyline`, a `circle` or a `bezier`"),
             };
             emitter.emit(issue.at(name.span));
             Geometry::Error

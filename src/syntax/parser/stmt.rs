@@ -118,21 +118,22 @@ pub(super) fn statement<'a>() -> impl Parser<'a, In<'a>, Stmt, Ex<'a>> + Clone {
             .labelled("`let` binding")
             .as_context();
 
-        // for i in a..b [step s] { ... }
+        // for i in a..b [step s] { ... } | for p in list { ... }
         let range_op = just(Token::DotDot)
             .to(false)
             .or(just(Token::DotDotEq).to(true))
             .labelled("`..` or `..=`");
+        let range_rest = range_op
+            .then(expr.clone())
+            .then(kw("step").ignore_then(expr.clone()).or_not());
         let for_ = just(Token::For)
             .ignore_then(ident())
             .then_ignore(just(Token::In))
             .then(expr.clone())
-            .then(range_op)
-            .then(expr.clone())
-            .then(kw("step").ignore_then(expr.clone()).or_not())
+            .then(range_rest.or_not())
             .then(block.clone())
-            .map(
-                |(((((var, start), inclusive), end), step), body)| StmtKind::For {
+            .map(|(((var, start), range), body)| match range {
+                Some(((inclusive, end), step)) => StmtKind::For {
                     var,
                     start,
                     end,
@@ -140,7 +141,12 @@ pub(super) fn statement<'a>() -> impl Parser<'a, In<'a>, Stmt, Ex<'a>> + Clone {
                     step,
                     body,
                 },
-            )
+                None => StmtKind::ForEach {
+                    var,
+                    list: start,
+                    body,
+                },
+            })
             .labelled("`for` loop")
             .as_context();
 
