@@ -55,6 +55,9 @@ pub mod watch;
     Conventions: `-` as the program reads standard input, `-o -` writes to standard output;\n\
     --color auto|always|never (and NO_COLOR) for diagnostics; --message-format json on every\n\
     command that reports diagnostics. Docs: docs/compile.md#the-command-line\n\n\
+    Language: cuts are `line`, `arc`, `polyline`, `circle` and `bezier`; a long or closed\n\
+    shape is carved as skill-sized strokes that overlap by 5 mm; lists loop (`for p in [...]`)\n\
+    and index (`pts[i]`). Docs: docs/language/ (geometry.md#shapes-and-strokes)\n\n\
     Exit codes: 0 ok, 1 the program has errors, 2 usage or I/O errors. Docs: docs/README.md\n\
     Limits on input (nesting 64, files 4 MiB, 100 messages printed, ...): docs/limits.md")]
 pub struct Cli {
@@ -83,7 +86,8 @@ pub enum Command {
     /// `--front-end` stops after parse and evaluation, fast.
     /// Example: `carvec check rope.carve`
     Check(check::CheckArgs),
-    /// Print the lowered cuts of a program as a table, or the drawing as JSON.
+    /// Print the lowered cuts of a program as a table, or the drawing as JSON: one row
+    /// per stroke (a long or closed shape is split into skill-sized strokes).
     /// Example: `carvec cuts rope.carve --json`
     Cuts(cuts::CutsArgs),
     /// Explain each cut: skill, posterior, log-likelihood against the training range,

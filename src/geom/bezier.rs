@@ -7,7 +7,9 @@
 //! bisection on the curve parameter) that either the line through its ends or the arc
 //! through its ends and its middle point replaces within the tolerance, the arc only
 //! where the path turns one way. The distance is measured at [`CHECK_POINTS`] points of
-//! each piece. The fitted pieces become the runs of a
+//! each piece. The pieces are then evened out: the greedy pass is repeated with the
+//! shortest cap on a piece's length that needs no more pieces, so that no short piece
+//! is left over where the path ends. The fitted pieces become the runs of a
 //! [`super::split::Shape`], which [`super::split::split`] turns into strokes.
 
 use super::curve::{Curve, MIN_LENGTH, P2};
@@ -63,7 +65,7 @@ pub fn fit(points: &[P2]) -> Result<Shape, GeomError> {
     let segs = segments(points)?;
     let mut runs = Vec::new();
     for c in &segs {
-        fit_segment(c, &mut runs);
+        runs.extend(balanced(c));
     }
     if runs.is_empty() {
         return Err(GeomError::ZeroLength { what: "bezier" });
@@ -76,21 +78,44 @@ pub fn fit(points: &[P2]) -> Result<Shape, GeomError> {
     })
 }
 
+/// Fits one cubic segment with as few pieces as [`greedy`] needs, made as even as it
+/// allows: the shortest cap on a piece's length (by bisection) that needs no more
+/// pieces, so that no short piece is left over at the end.
+fn balanced(c: &[P2; 4]) -> Vec<Curve> {
+    let free = greedy(c, f64::INFINITY);
+    let total: f64 = free.iter().map(Curve::length).sum();
+    if free.len() < 2 {
+        return free;
+    }
+    let (mut lo, mut hi) = (total / free.len() as f64 * 0.5, total);
+    for _ in 0..BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if greedy(c, mid).len() <= free.len() {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    greedy(c, hi)
+}
+
 /// Fits one cubic segment greedily: from where the last piece ended, the longest piece
-/// (found by bisection on the parameter) that a line or an arc replaces within the
-/// tolerance.
-fn fit_segment(c: &[P2; 4], out: &mut Vec<Curve>) {
+/// (found by bisection on the parameter) no longer than `cap` (m) that a line or an arc
+/// replaces within the tolerance.
+fn greedy(c: &[P2; 4], cap: f64) -> Vec<Curve> {
+    let mut out = Vec::new();
     let mut t0 = 0.0;
     let mut count = 0;
     while t0 < 1.0 && count < MAX_PIECES {
         count += 1;
-        let t1 = if fitted(c, t0, 1.0).is_some() {
+        let fits = |t1: f64| fitted(c, t0, t1).is_some_and(|k| k.length() <= cap);
+        let t1 = if fits(1.0) {
             1.0
         } else {
             let (mut lo, mut hi) = (t0, 1.0);
             for _ in 0..BISECTIONS {
                 let mid = 0.5 * (lo + hi);
-                if fitted(c, t0, mid).is_some() {
+                if fits(mid) {
                     lo = mid;
                 } else {
                     hi = mid;
@@ -113,6 +138,7 @@ fn fit_segment(c: &[P2; 4], out: &mut Vec<Curve>) {
         }
         t0 = t1;
     }
+    out
 }
 
 /// The line or arc that replaces the path from `t0` to `t1` within the tolerance, if

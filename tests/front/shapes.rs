@@ -156,3 +156,94 @@ fn bad_shapes_are_located_errors() {
         ["E0302"]
     );
 }
+
+/// The figures `docs/language/geometry.md` quotes for the split, computed here.
+#[test]
+fn the_geometry_page_quotes_the_stroke_sizes() {
+    let page = std::fs::read_to_string("docs/language/geometry.md").expect("geometry.md");
+    let s = builtin_strokes();
+    let mm = |x: f64| format!("{:.1}", x / MM);
+    let deg = |x: f64| format!("{:.1}°", x.to_degrees());
+    let bands: Vec<String> = s
+        .line_bands
+        .iter()
+        .map(|&(lo, hi)| format!("{}–{} mm", mm(lo), mm(hi)))
+        .collect();
+    let line = |len: f64| {
+        let d = drawing(&format!("cut line from (0, 0) to ({len}, 0)\n"));
+        d.cuts
+            .iter()
+            .map(|c| mm(c.curve.length()))
+            .collect::<Vec<_>>()
+    };
+    let circle = |r: f64| {
+        let d = drawing(&format!("cut circle center (100, 100) radius {r}\n"));
+        let sweeps: Vec<String> = d
+            .cuts
+            .iter()
+            .skip(1)
+            .map(|c| {
+                format!(
+                    "{:.0}°",
+                    (c.curve.sweep() - s.overlap / (r * MM)).to_degrees()
+                )
+            })
+            .collect();
+        (d.cuts.len(), sweeps[0].clone())
+    };
+    let hundred = line(100.0);
+    assert_eq!(hundred.len(), 3);
+    let lines_190 = line(190.0);
+    let long_190 = lines_190
+        .iter()
+        .filter(|l| l.parse::<f64>().unwrap() > 45.0)
+        .count();
+    let figures = [
+        bands.join(" and "),
+        format!(
+            "{} counter-clockwise, {} clockwise",
+            deg(s.arc_sweep[0]),
+            deg(s.arc_sweep[1])
+        ),
+        format!(
+            "{} counter-clockwise, {} clockwise",
+            deg(s.arc_max_sweep[0]),
+            deg(s.arc_max_sweep[1])
+        ),
+        format!("| {} mm |", mm(s.arc_max_length)),
+        format!("| {} mm |", (s.overlap / MM).round()),
+        format!(
+            "one stroke of {} mm and two of {} mm",
+            hundred[0], hundred[1]
+        ),
+        format!(
+            "a 190 mm line is {} long strokes and {} short",
+            ["zero", "one", "two", "three", "four"][long_190],
+            ["zero", "one", "two", "three", "four"][lines_190.len() - long_190]
+        ),
+        format!("a line up to {} mm", mm(s.line_max())),
+        format!(
+            "circle of 30 mm radius is {} arcs of {}",
+            ["", "", "", "three", "four", "five"][circle(30.0).0],
+            circle(30.0).1
+        ),
+        format!(
+            "one of 60 mm radius {} of {}",
+            ["", "", "", "three", "four", "five", "six"][circle(60.0).0],
+            circle(60.0).1
+        ),
+        format!(
+            "within **{:.2} mm** of it",
+            carvec::geom::bezier::BEZIER_TOLERANCE / MM
+        ),
+        format!(
+            "more than **{:.0}°** is a corner",
+            carvec::geom::split::CORNER_ANGLE.to_degrees()
+        ),
+    ];
+    let missing: Vec<&String> = figures
+        .iter()
+        .filter(|f| !page.contains(f.as_str()))
+        .collect();
+    assert!(missing.is_empty(), "geometry.md does not say: {missing:#?}");
+}

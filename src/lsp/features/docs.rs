@@ -54,9 +54,9 @@ const KEYWORD_MEANING: &[(&str, &str)] = &[
     ("let", "Binds a name to a value in the current block."),
     (
         "for",
-        "Repeats a block over a range; the end is exclusive unless `..=`.",
+        "Repeats a block over a range (the end is exclusive unless `..=`) or over the items of a list.",
     ),
-    ("in", "Separates a loop variable from its range."),
+    ("in", "Separates a loop variable from its range or list."),
     ("if", "Runs a block when a condition holds."),
     (
         "else",
@@ -68,7 +68,7 @@ const KEYWORD_MEANING: &[(&str, &str)] = &[
     ),
     (
         "cut",
-        "Adds one cut to the drawing: a line, an arc or a polyline.",
+        "Adds a shape to the drawing: a line, an arc, a polyline, a circle or a Bezier path, carved as skill-sized strokes.",
     ),
     (
         "with",
@@ -97,14 +97,25 @@ const KEYWORD_MEANING: &[(&str, &str)] = &[
         "arc",
         "A circular cut, by centre and angles or by end points and radius.",
     ),
-    ("polyline", "A cut through a list of points."),
+    (
+        "polyline",
+        "A cut through a list of points; carved one stroke per side between corners (turns over 15°).",
+    ),
+    (
+        "circle",
+        "A full circle: `circle center C radius r [from a] [cw|ccw]`, carved as overlapping arcs.",
+    ),
+    (
+        "bezier",
+        "A smooth path of cubic Bezier segments (`[p0, c1, c2, p1, ...]`), carved as fitted arcs and lines.",
+    ),
     (
         "from",
         "The start (point or angle) of a cut, or the module of a `use`.",
     ),
     ("to", "The end (point or angle) of a cut."),
-    ("center", "The centre point of an arc."),
-    ("radius", "The radius of an arc."),
+    ("center", "The centre point of an arc or circle."),
+    ("radius", "The radius of an arc or circle."),
     ("cw", "Clockwise, seen from above the board."),
     ("ccw", "Counter-clockwise, seen from above the board."),
     ("about", "The fixed point of a rotation, mirror or scale."),
