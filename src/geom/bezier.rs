@@ -127,6 +127,12 @@ fn greedy(c: &[P2; 4], cap: f64) -> Vec<Curve> {
                 hi
             }
         };
+        // No sliver left over: a rest of no length ends the segment here.
+        let t1 = if (cubic(c, 1.0) - cubic(c, t1)).norm() < MIN_LENGTH {
+            1.0
+        } else {
+            t1
+        };
         let (p0, p1) = (cubic(c, t0), cubic(c, t1));
         match fitted(c, t0, t1) {
             Some(k) => out.push(k),

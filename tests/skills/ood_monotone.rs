@@ -4,20 +4,57 @@
 //! its log-likelihood; and end to end, a line or an arc shorter than every skill's
 //! shortest demonstration (divided by 1 + the tolerance) or longer than every skill's
 //! longest (times it) gets W0701, whichever skill recognises it. Before, a 5 mm line
-//! scored inside `arc_cw`'s training log-likelihoods and passed.
+//! scored inside `arc_cw`'s training log-likelihoods and passed. (A program carves a
+//! cut that long as several strokes; the end-to-end tests join them back into one.)
 
 use carvec::compile::ood::{
     assess, beyond, length_distance, Shape, LENGTH_TOLERANCE, SWEEP_TOLERANCE,
 };
 use carvec::compile::program::adapt_all;
+use carvec::drawing::Drawing;
 use carvec::eval::evaluate_source;
+use carvec::geom::Curve;
 use carvec::library::builtin::builtin_model;
 use proptest::prelude::*;
 
-/// Whether the one-cut program `cut` gets W0701, and the skill that recognised it.
+/// The drawing's strokes joined back into the one line or arc they were split from
+/// (`docs/language/geometry.md`, "Shapes and strokes"): the verdict under test is about
+/// one cut as the skills see it, whatever its length.
+fn whole(mut d: Drawing) -> Drawing {
+    let first = d.cuts[0].curve.clone();
+    let last = d.cuts[d.cuts.len() - 1].curve.clone();
+    let curve = match (first, last) {
+        (Curve::Line { from, .. }, Curve::Line { to, .. }) => Curve::Line { from, to },
+        (
+            Curve::Arc {
+                center,
+                radius,
+                start,
+                ..
+            },
+            Curve::Arc {
+                start: s1,
+                sweep: w1,
+                ..
+            },
+        ) => Curve::Arc {
+            center,
+            radius,
+            start,
+            sweep: s1 + w1 - start,
+        },
+        other => panic!("strokes of one line or arc: {other:?}"),
+    };
+    d.cuts.truncate(1);
+    d.cuts[0].curve = curve;
+    d
+}
+
+/// Whether the one-cut program `cut`, carved whole, gets W0701, and the skill that
+/// recognised it.
 fn flagged(cut: &str) -> (bool, String) {
     let ev = evaluate_source("ood.carve", &format!("units mm\n{cut}\n"), None);
-    let drawing = ev.drawing.expect("the cut evaluates");
+    let drawing = whole(ev.drawing.expect("the cut evaluates"));
     let model = builtin_model();
     let (adapted, diags) = adapt_all(&drawing, model);
     let skill = model.library.components[adapted[0].recognition.best]
