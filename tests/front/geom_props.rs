@@ -132,3 +132,71 @@ proptest! {
         }
     }
 }
+
+/// Shapes split into strokes: every stroke inside the built-in library's range, the
+/// strokes end to end with the stated overlap, covering the shape from start to end.
+mod strokes {
+    use super::dir;
+    use carvec::geom::{split, Curve, Shape, P2};
+    use carvec::library::builtin::builtin_strokes;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+        #[test]
+        fn long_lines_become_straight_strokes_of_the_bands(
+            len in 0.064f64..0.6,
+            heading in 0.0f64..std::f64::consts::TAU,
+        ) {
+            let s = builtin_strokes();
+            let u = P2::new(heading.cos(), heading.sin());
+            let line = Curve::line(P2::zeros(), u * len).unwrap();
+            let strokes = split(&Shape::of_curve(&line), s);
+            prop_assert!(strokes.len() >= 2);
+            for st in &strokes {
+                let l = st.length();
+                prop_assert!(s.line_bands.iter().any(|&(lo, hi)| l >= lo - 1e-9 && l <= hi + 1e-9), "{l}");
+            }
+            prop_assert!((strokes[0].start() - line.start()).norm() < 1e-12);
+            prop_assert!((strokes[strokes.len() - 1].end() - line.end()).norm() < 1e-9);
+            for w in strokes.windows(2) {
+                // The next stroke starts `overlap` before this one ends, on the line.
+                prop_assert!(((w[0].end() - w[1].start()).norm() - s.overlap).abs() < 1e-9);
+                prop_assert!((w[0].end() - w[1].start()).dot(&u) > 0.0);
+            }
+        }
+
+        #[test]
+        fn large_arcs_become_arcs_within_the_demonstrated_sweeps_and_lengths(
+            radius in 0.015f64..0.06,
+            start in -3.0f64..3.0,
+            sweep in 2.6f64..std::f64::consts::TAU,
+            d in dir(),
+        ) {
+            let s = builtin_strokes();
+            let signed = if d == carvec::syntax::ast::Direction::Ccw { sweep } else { -sweep };
+            let arc = Curve::Arc { center: [0.1, 0.1], radius, start, sweep: signed };
+            let shape = Shape::of_curve(&arc);
+            let strokes = split(&shape, s);
+            let k = usize::from(signed < 0.0);
+            let back = s.overlap / radius;
+            let mut reach = if shape.closed { -back } else { 0.0 };
+            for (i, st) in strokes.iter().enumerate() {
+                let Curve::Arc { radius: r, start: a, sweep: w, .. } = *st else {
+                    panic!("an arc's strokes are arcs");
+                };
+                prop_assert!((r - radius).abs() < 1e-12);
+                prop_assert_eq!(w.signum(), signed.signum());
+                prop_assert!(st.length() <= s.arc_max_length + 1e-9);
+                prop_assert!(w.abs() <= s.arc_max_sweep[k] + back + 1e-9);
+                // Each stroke starts where the last one ended, less the overlap.
+                let from = (a - start) * signed.signum();
+                let want = if i == 0 { reach } else { reach - back };
+                prop_assert!((from - want).abs() < 1e-9, "stroke {}: {} vs {}", i, from, want);
+                reach = from + w.abs();
+            }
+            prop_assert!((reach - sweep).abs() < 1e-9);
+        }
+    }
+}
