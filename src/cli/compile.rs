@@ -304,10 +304,24 @@ fn compile_program(
         if to_stdout {
             "-".to_string()
         } else {
-            names.join(", ")
+            listed(&names)
         }
     ));
     report
+}
+
+/// Most file names a summary lists one by one.
+const LISTED: usize = 4;
+
+/// The written files for a summary: all of them when they are few, else the first two,
+/// the last and how many (a KRL program split by `--max-moves` can be hundreds).
+fn listed(names: &[String]) -> String {
+    match names {
+        [first, second, .., last] if names.len() > LISTED => {
+            format!("{first}, {second}, ..., {last} ({} files)", names.len())
+        }
+        _ => names.join(", "),
+    }
 }
 
 /// Ends a compile that stopped on errors: exit code 1, and a line when there was
@@ -321,4 +335,20 @@ fn no_cuts(mut report: Report, drawing: &crate::drawing::Drawing, file: &Path) -
         ));
     }
     report
+}
+
+#[cfg(test)]
+mod tests {
+    use super::listed;
+
+    #[test]
+    fn a_summary_lists_a_few_files_and_counts_many() {
+        let names = |n: usize| -> Vec<String> { (1..=n).map(|i| format!("p_{i}.src")).collect() };
+        assert_eq!(listed(&names(1)), "p_1.src");
+        assert_eq!(listed(&names(4)), "p_1.src, p_2.src, p_3.src, p_4.src");
+        assert_eq!(
+            listed(&names(501)),
+            "p_1.src, p_2.src, ..., p_501.src (501 files)"
+        );
+    }
 }

@@ -362,6 +362,16 @@ fn the_cli_writes_programs_by_extension_and_refuses_bad_flags() {
     let src = dir.path().join("rope.src");
     let (code, _, err) = crate::common::carvec(&[rope, "-o", src.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
+    // The summary names the main file first and counts a long list instead of printing it.
+    let summary = err
+        .lines()
+        .find(|l| l.contains("krl program -> "))
+        .expect(&err);
+    assert!(
+        summary.contains(&format!("-> {}", src.display())),
+        "{summary}"
+    );
+    assert!(summary.len() < 400, "{summary}");
     // The same program as the library writes (the header names the source differently).
     let (expect, _) = written(Dialect::Krl);
     let files: Vec<carvec::dialect::ProgramFile> = expect
