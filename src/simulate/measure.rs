@@ -18,6 +18,7 @@
 use super::edge::EdgeShape;
 use super::grid::{cell_of, floor_index, Heightmap, Layer, TILE};
 use super::sweep::Swept;
+use super::window::Window;
 use serde::Serialize;
 
 /// Least removal (m) that counts as cut: 1 µm.
@@ -128,47 +129,69 @@ impl Wood<'_> {
 /// One cross-section: (width, depth), or `None` where the cut removes no wood.
 fn section(
     wood: &Wood,
-    layer: &Layer,
+    cells: &Window,
     centre: [f64; 2],
     normal: [f64; 2],
     step: f64,
     (seed, reach): (usize, usize),
 ) -> Option<(f64, f64)> {
-    // (layer - before, after) at sample m: negative where wood is removed.
-    let at = |m: i64| -> Option<(f64, f64)> {
+    let cell = |m: i64| {
         let s = m as f64 * step;
         let (i, j) = wood.cell(centre[0] + s * normal[0], centre[1] + s * normal[1]);
-        let before = wood.before(i, j)?;
-        let z = layer.get(i, j) as f64;
-        Some((z - before, z.min(before)))
+        cells.get(i, j)
     };
-    let cut = |m: i64| at(m).is_some_and(|(g, _)| g < -EPS);
+    // (layer - before, after) at sample m: negative where wood is removed.
+    let at = |m: i64| {
+        let (z, before) = cell(m);
+        before.map(|b| (z - b, z.min(b)))
+    };
+    // The sample `m` if the cut removes wood there. The wood is never above the top
+    // surface, so a cell the edge passed no lower than -EPS is not cut, whatever the
+    // board holds there.
+    let cut_at = |m: i64| -> Option<(f64, f64)> {
+        let (z, before) = cell(m);
+        if z >= -EPS {
+            return None;
+        }
+        before.map(|b| (z - b, z.min(b))).filter(|&(g, _)| g < -EPS)
+    };
     let r = reach as i64;
     // The groove this cross-section measures holds a sample within the edge's half
     // width of the path (the middle of the edge is on it); the groove may then extend
     // as far as the edge reaches.
-    let seed = (0..=seed as i64).flat_map(|k| [-k, k]).find(|&m| cut(m))?;
-    let (mut lo, mut hi) = (seed, seed);
-    while lo > -r && cut(lo - 1) {
-        lo -= 1;
-    }
-    while hi < r && cut(hi + 1) {
-        hi += 1;
-    }
+    let (seed, first) = (0..=seed as i64)
+        .flat_map(|k| [-k, k])
+        .find_map(|m| cut_at(m).map(|v| (m, v)))?;
+    let mut depth = -first.1;
+    // Walks from the seed to the groove's last sample in on one side (`dir` -1 or +1),
+    // the deepest point on the way, and returns (last in, its removal, the first sample
+    // out).
+    let mut walk = |dir: i64| -> (i64, f64, Option<(f64, f64)>) {
+        let (mut m, mut g_in) = (seed, first.0);
+        while m * dir < r {
+            match cut_at(m + dir) {
+                Some((g, after)) => {
+                    depth = depth.max(-after);
+                    (m, g_in) = (m + dir, g);
+                }
+                None => return (m, g_in, at(m + dir)),
+            }
+        }
+        (m, g_in, at(m + dir))
+    };
+    let (lo, g_lo, out_lo) = walk(-1);
+    let (hi, g_hi, out_hi) = walk(1);
     // The groove's side between the last sample in and the first out, where the swept
     // surface meets the wood (linear in between), or half way if the edge never passed.
-    let side = |inside: i64, outside: i64| -> f64 {
-        let g_in = at(inside).map_or(-EPS, |v| v.0);
-        let frac = match at(outside) {
+    let side = |inside: i64, g_in: f64, out: Option<(f64, f64)>, dir: i64| -> f64 {
+        let frac = match out {
             Some((g_out, _)) if g_out.is_finite() && g_out > g_in => g_in / (g_in - g_out),
             _ => 0.5,
         };
-        inside as f64 + frac.clamp(0.0, 1.0) * (outside - inside) as f64
+        inside as f64 + frac.clamp(0.0, 1.0) * dir as f64
     };
-    let width = (side(hi, hi + 1) - side(lo, lo - 1)) * step;
-    let depth = (lo..=hi)
-        .filter_map(|m| at(m).map(|v| -v.1))
-        .fold(0.0, f64::max);
+    let width = (side(hi, g_hi, out_hi, 1) - side(lo, g_lo, out_lo, -1)) * step;
+    let depth = depth.max(0.0);
     Some((width, depth))
 }
 
@@ -188,6 +211,7 @@ pub fn measure(
         extent,
         inv: 1.0 / resolution,
     };
+    let cells = Window::new(&swept.layer, board, extent);
     let st = &swept.stations;
     let xy: Vec<[f64; 2]> = st.iter().map(|s| [s.tcp.x, s.tcp.y]).collect();
     let mut along = vec![0.0; xy.len()];
@@ -222,9 +246,7 @@ pub fn measure(
         while next <= along[k] {
             let u = (next - along[k - 1]) / len;
             let c = [xy[k - 1][0] + u * t[0] * len, xy[k - 1][1] + u * t[1] * len];
-            if let Some((w, d)) =
-                section(&wood, &swept.layer, c, [-t[1], t[0]], resolution, samples)
-            {
+            if let Some((w, d)) = section(&wood, &cells, c, [-t[1], t[0]], resolution, samples) {
                 widths.push(w);
                 depths.push(d);
                 first.get_or_insert(next);
@@ -284,23 +306,30 @@ pub fn measure(
 pub fn carve(board: &mut Heightmap, layer: &Layer, extent: Extent, resolution: f64) -> f64 {
     let mut volume = 0.0;
     for (t, tile) in layer.tiles() {
+        // The tile's cells on the board: rows `j`, columns `i` of the tile.
+        let (c0, c1) = cell_of(t, 0);
+        let span = |(lo, hi): (i32, i32), first: i32| {
+            ((lo - first).clamp(0, TILE as i32) as usize)
+                ..((hi - first).clamp(0, TILE as i32) as usize)
+        };
+        let (is, js) = (span(extent.i, c0), span(extent.j, c1));
+        if is.is_empty() || js.is_empty() {
+            continue;
+        }
+        let cells = || {
+            js.clone()
+                .flat_map(|j| is.clone().map(move |i| j * TILE + i))
+        };
         let current = board.tile(t);
-        let lowers = (0..TILE * TILE).any(|k| {
-            let (i, j) = cell_of(t, k);
-            tile[k] < current.map_or(0.0, |c| c[k]) && extent.holds(i, j)
-        });
-        if !lowers {
+        if !cells().any(|k| tile[k] < current.map_or(0.0, |c| c[k])) {
             continue;
         }
         let b = board.tile_mut(t);
         let mut sum = 0.0f64;
-        for k in 0..TILE * TILE {
+        for k in cells() {
             if tile[k] < b[k] {
-                let (i, j) = cell_of(t, k);
-                if extent.holds(i, j) {
-                    sum += (b[k] - tile[k]) as f64;
-                    b[k] = tile[k];
-                }
+                sum += (b[k] - tile[k]) as f64;
+                b[k] = tile[k];
             }
         }
         volume += sum;

@@ -20,6 +20,7 @@ pub mod measure;
 pub mod report;
 pub mod sweep;
 pub mod target;
+pub mod window;
 
 pub use edge::{sweep_radius, EdgeShape};
 pub use grid::Heightmap;
