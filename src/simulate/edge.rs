@@ -11,10 +11,12 @@
 //! - flat chisel: `up = 0`;
 //! - V-tool: `up = |across| / tan(angle / 2)`.
 //!
-//! The arc is cut into chords short enough that none strays more than [`CHORD_CELLS`] of
-//! a cell from it: the chords lie inside the arc, so they make a groove shallower by up
-//! to that much, which for a shallow groove is a share of its depth (1 µm of a 0.3 mm
-//! deep groove, 0.3%, at the default 0.1 mm cells).
+//! The arc is cut into chords whose sagitta is [`CHORD_CELLS`] of a cell (5 µm at the
+//! default 0.1 mm cells), an even number of them so that the middle of the edge, where
+//! a groove's depth is measured, is a vertex. The corners and the middle lie on the arc;
+//! the vertices between lie 2/3 of a sagitta outside it, so that each chord crosses the
+//! arc and strays from it as much outside as inside: a groove comes out neither
+//! shallower nor deeper on average (its volume right), by at most 3.5 µm anywhere.
 
 use crate::drawing::Edge;
 
@@ -29,8 +31,9 @@ pub struct EdgeShape {
 
 /// Most chords an arc is cut into.
 const MAX_CHORDS: usize = 512;
-/// How far (in cells) a chord of a gouge's arc may stray from it.
-pub const CHORD_CELLS: f64 = 0.01;
+/// The largest sagitta of a gouge's chords, in cells: the chords stray from the arc by
+/// at most 0.7 of it.
+pub const CHORD_CELLS: f64 = 0.05;
 
 impl EdgeShape {
     /// The polyline of `edge` for a simulation at `resolution` (m, the cell size).
@@ -40,11 +43,21 @@ impl EdgeShape {
                 let half = (0.5 * width / radius).clamp(0.0, 1.0).asin();
                 // Chord sagitta R (1 - cos(step / 2)) ~ R step² / 8 at most CHORD_CELLS.
                 let step = (8.0 * CHORD_CELLS * resolution / radius).sqrt();
-                let n = ((2.0 * half / step).ceil() as usize).clamp(4, MAX_CHORDS);
+                // An even count: the middle of the edge, its lowest point, is a vertex.
+                let n = ((half / step).ceil() as usize * 2).clamp(4, MAX_CHORDS);
+                let sagitta = radius * (1.0 - (half / n as f64).cos());
                 (0..=n)
                     .map(|i| {
-                        let a = -half + 2.0 * half * i as f64 / n as f64;
-                        [radius * a.sin(), radius * (1.0 - a.cos())]
+                        let a = half * (2.0 * i as f64 - n as f64) / n as f64;
+                        // The vertices between the corners and the middle lie 2/3 of a
+                        // sagitta outside the arc: the chords then cross it, and stray
+                        // from it as much outside as inside.
+                        let r = if i == 0 || i == n || 2 * i == n {
+                            radius
+                        } else {
+                            radius + 2.0 / 3.0 * sagitta
+                        };
+                        [r * a.sin(), radius - r * a.cos()]
                     })
                     .collect()
             }
@@ -94,15 +107,35 @@ mod tests {
         assert!((a[0] + 7.5e-3).abs() < 1e-12 && (b[0] - 7.5e-3).abs() < 1e-12);
         assert!((a[1] - 7.5e-3).abs() < 1e-12 && (b[1] - 7.5e-3).abs() < 1e-12);
         assert!((e.reach - 7.5e-3 * 2f64.sqrt()).abs() < 1e-12);
-        // Every vertex on the arc, every chord within CHORD_CELLS of a cell of it.
+        // The corners and the middle on the arc, the rest 2/3 of a sagitta outside it;
+        // no point of a chord farther than 0.7 of a sagitta from the arc (the chords
+        // next to a vertex on it).
         let r = 7.5e-3;
-        for w in e.points.windows(2) {
-            for p in w {
-                assert!((p[0].hypot(p[1] - r) - r).abs() < 1e-12);
-            }
-            let mid = [0.5 * (w[0][0] + w[1][0]), 0.5 * (w[0][1] + w[1][1])];
-            assert!(r - mid[0].hypot(mid[1] - r) <= 1e-4 * CHORD_CELLS);
+        let n = e.points.len() - 1;
+        assert_eq!(n % 2, 0);
+        assert_eq!(e.points[n / 2], [0.0, 0.0]);
+        let dist = |p: [f64; 2]| p[0].hypot(p[1] - r) - r;
+        let sagitta = r * (1.0 - (std::f64::consts::FRAC_PI_2 / n as f64).cos());
+        assert!(sagitta <= 1e-4 * CHORD_CELLS);
+        for (i, p) in e.points.iter().enumerate() {
+            let want = if i == 0 || i == n || 2 * i == n {
+                0.0
+            } else {
+                2.0 / 3.0 * sagitta
+            };
+            assert!((dist(*p) - want).abs() < 1e-9 * sagitta, "{i}");
         }
+        for w in e.points.windows(2) {
+            for k in 0..=10 {
+                let u = k as f64 / 10.0;
+                let p = [
+                    w[0][0] + u * (w[1][0] - w[0][0]),
+                    w[0][1] + u * (w[1][1] - w[0][1]),
+                ];
+                assert!(dist(p).abs() <= 0.7 * sagitta);
+            }
+        }
+        assert_eq!(e.points.len() - 1, 44, "chords");
     }
 
     #[test]

@@ -26,15 +26,15 @@ fn tile_of(i: i32, j: i32) -> ((i32, i32), usize) {
 }
 
 /// `x.floor()` as a cell index, without the library call `floor` is on CPUs without
-/// SSE4.1 (the measurement takes hundreds of thousands per cut); `x` within ±2³⁰.
+/// SSE4.1 and without the checks of a saturating `as i32` (the simulation takes
+/// hundreds of thousands per cut); `x` within ±2³⁰. Adding 1.5 · 2⁵² rounds `x` to the
+/// nearest integer, which the low 32 bits of the sum hold in two's complement; one
+/// less when that is above `x`.
 #[inline]
 pub fn floor_index(x: f64) -> i32 {
-    let t = x as i32;
-    if (t as f64) > x {
-        t - 1
-    } else {
-        t
-    }
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let t = (x + ROUND).to_bits() as u32 as i32;
+    t - i32::from(f64::from(t) > x)
 }
 
 /// The cell index of cell `k` of tile `t`.
@@ -66,6 +66,7 @@ impl Tiles {
         }
     }
 
+    #[inline]
     fn slot(&self, t: (i32, i32)) -> Option<usize> {
         let (x, y) = (
             i64::from(t.0) - i64::from(self.origin.0),
@@ -76,6 +77,8 @@ impl Tiles {
     }
 
     /// Grows the slot table to hold tile `t`.
+    #[cold]
+    #[inline(never)]
     fn grow(&mut self, t: (i32, i32)) {
         let (lo, hi) = if self.slots.is_empty() {
             (t, t)
@@ -107,6 +110,7 @@ impl Tiles {
         self.slot(t).and_then(|s| self.slots[s].as_deref())
     }
 
+    #[inline]
     fn tile_mut(&mut self, t: (i32, i32)) -> &mut [f32] {
         let s = match self.slot(t) {
             Some(s) => s,

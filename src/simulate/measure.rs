@@ -126,73 +126,73 @@ impl Wood<'_> {
     }
 }
 
-/// One cross-section: (width, depth), or `None` where the cut removes no wood.
+/// One cross-section: (width, depth), or `None` where the cut removes no wood. In cell
+/// units: `centre` the tool centre point's cell coordinates, `normal` a unit vector
+/// across the path (one sample a cell).
 fn section(
-    wood: &Wood,
     cells: &Window,
     centre: [f64; 2],
     normal: [f64; 2],
     step: f64,
     (seed, reach): (usize, usize),
 ) -> Option<(f64, f64)> {
-    let cell = |m: i64| {
-        let s = m as f64 * step;
-        let (i, j) = wood.cell(centre[0] + s * normal[0], centre[1] + s * normal[1]);
-        cells.get(i, j)
+    let point = |m: i64| {
+        let m = m as f64;
+        [centre[0] + m * normal[0], centre[1] + m * normal[1]]
     };
-    // (layer - before, after) at sample m: negative where wood is removed.
+    // (layer, board before) at sample m, the board NaN off it.
     let at = |m: i64| {
-        let (z, before) = cell(m);
-        before.map(|b| (z - b, z.min(b)))
+        let [x, y] = point(m);
+        cells.probe(x, y)
     };
-    // The sample `m` if the cut removes wood there. The wood is never above the top
-    // surface, so a cell the edge passed no lower than -EPS is not cut, whatever the
-    // board holds there.
-    let cut_at = |m: i64| -> Option<(f64, f64)> {
-        let (z, before) = cell(m);
-        if z >= -EPS {
-            return None;
-        }
-        before.map(|b| (z - b, z.min(b))).filter(|&(g, _)| g < -EPS)
-    };
-    let r = reach as i64;
+    // Whether the cut removes wood at a sample (more than EPS; the wood is never above
+    // the top surface, so a layer no lower than -EPS never does; NaN compares false).
+    let cut = |(z, b): (f64, f64)| z < -EPS && z - b < -EPS;
+    let (seed, reach) = (seed as i64, reach as i64);
     // The groove this cross-section measures holds a sample within the edge's half
     // width of the path (the middle of the edge is on it); the groove may then extend
-    // as far as the edge reaches.
-    let (seed, first) = (0..=seed as i64)
+    // as far as the edge reaches. The seed search's samples lie between its ends'
+    // cells.
+    if !cells.may_cut(point(-seed), point(seed)) {
+        return None;
+    }
+    let (seed, first) = (0..=seed)
         .flat_map(|k| [-k, k])
-        .find_map(|m| cut_at(m).map(|v| (m, v)))?;
-    let mut depth = -first.1;
+        .map(|m| (m, at(m)))
+        .find(|&(_, v)| cut(v))?;
+    // Where it cuts, the carved surface is the layer.
+    let mut depth = -first.0;
     // Walks from the seed to the groove's last sample in on one side (`dir` -1 or +1),
     // the deepest point on the way, and returns (last in, its removal, the first sample
     // out).
-    let mut walk = |dir: i64| -> (i64, f64, Option<(f64, f64)>) {
-        let (mut m, mut g_in) = (seed, first.0);
-        while m * dir < r {
-            match cut_at(m + dir) {
-                Some((g, after)) => {
-                    depth = depth.max(-after);
-                    (m, g_in) = (m + dir, g);
-                }
-                None => return (m, g_in, at(m + dir)),
+    let mut walk = |dir: i64| -> (i64, f64, (f64, f64)) {
+        let (mut m, mut g_in) = (seed, first.0 - first.1);
+        while m * dir < reach {
+            let v = at(m + dir);
+            if !cut(v) {
+                return (m, g_in, v);
             }
+            depth = depth.max(-v.0);
+            (m, g_in) = (m + dir, v.0 - v.1);
         }
         (m, g_in, at(m + dir))
     };
     let (lo, g_lo, out_lo) = walk(-1);
     let (hi, g_hi, out_hi) = walk(1);
     // The groove's side between the last sample in and the first out, where the swept
-    // surface meets the wood (linear in between), or half way if the edge never passed.
-    let side = |inside: i64, g_in: f64, out: Option<(f64, f64)>, dir: i64| -> f64 {
-        let frac = match out {
-            Some((g_out, _)) if g_out.is_finite() && g_out > g_in => g_in / (g_in - g_out),
-            _ => 0.5,
+    // surface meets the wood (linear in between), or half way if the edge never passed
+    // there or it is off the board.
+    let side = |inside: i64, g_in: f64, (z, b): (f64, f64), dir: i64| -> f64 {
+        let g_out = z - b;
+        let frac = if g_out.is_finite() && g_out > g_in {
+            g_in / (g_in - g_out)
+        } else {
+            0.5
         };
         inside as f64 + frac.clamp(0.0, 1.0) * dir as f64
     };
     let width = (side(hi, g_hi, out_hi, 1) - side(lo, g_lo, out_lo, -1)) * step;
-    let depth = depth.max(0.0);
-    Some((width, depth))
+    Some((width, depth.max(0.0)))
 }
 
 /// Measures the groove `swept` leaves in `board` (before the cut), `edge` the edge it
@@ -246,7 +246,8 @@ pub fn measure(
         while next <= along[k] {
             let u = (next - along[k - 1]) / len;
             let c = [xy[k - 1][0] + u * t[0] * len, xy[k - 1][1] + u * t[1] * len];
-            if let Some((w, d)) = section(&wood, &cells, c, [-t[1], t[0]], resolution, samples) {
+            let c = [c[0] * wood.inv, c[1] * wood.inv];
+            if let Some((w, d)) = section(&cells, c, [-t[1], t[0]], resolution, samples) {
                 widths.push(w);
                 depths.push(d);
                 first.get_or_insert(next);
@@ -316,20 +317,28 @@ pub fn carve(board: &mut Heightmap, layer: &Layer, extent: Extent, resolution: f
         if is.is_empty() || js.is_empty() {
             continue;
         }
-        let cells = || {
-            js.clone()
-                .flat_map(|j| is.clone().map(move |i| j * TILE + i))
-        };
+        // The first row this layer lowers a cell of; no tile is allocated for a layer
+        // that lowers none.
         let current = board.tile(t);
-        if !cells().any(|k| tile[k] < current.map_or(0.0, |c| c[k])) {
+        let lowers = |j: &usize| {
+            let (l, r) = (j * TILE + is.start, j * TILE + is.end);
+            match current {
+                Some(c) => tile[l..r].iter().zip(&c[l..r]).any(|(z, b)| z < b),
+                None => tile[l..r].iter().any(|z| *z < 0.0),
+            }
+        };
+        let Some(j0) = js.clone().find(lowers) else {
             continue;
-        }
+        };
         let b = board.tile_mut(t);
         let mut sum = 0.0f64;
-        for k in cells() {
-            if tile[k] < b[k] {
-                sum += (b[k] - tile[k]) as f64;
-                b[k] = tile[k];
+        for j in j0..js.end {
+            let (l, r) = (j * TILE + is.start, j * TILE + is.end);
+            for (z, h) in tile[l..r].iter().zip(&mut b[l..r]) {
+                if z < h {
+                    sum += (*h - z) as f64;
+                    *h = *z;
+                }
             }
         }
         volume += sum;

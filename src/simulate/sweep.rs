@@ -5,14 +5,17 @@
 //! ([`CutInterp`], the interpolation the trajectory's samples are taken from), moved into
 //! the workpiece frame. Intervals of the path that stay farther above the board than the
 //! edge reaches are skipped (a bound on the interval's lowest point, not a sample). The
-//! others are cut into sub-steps over which no point of the edge moves more than one
-//! cell, and the edge's polyline at consecutive sub-steps spans a ribbon of quadrilaterals,
+//! others are cut into sub-steps so that the straight ribbon between two strays less than
+//! [`DEVIATION_CELLS`] of a cell from the interpolated path (a tenth: the compiled path's
+//! own accuracy against the skill's mean), judged half way between the interval's ends at
+//! the corners of the part of the edge in the wood (a smooth path strays from a chord by
+//! the square of its length), and no point of the edge moves more than [`STEP_CELLS`]
+//! cells. The edge's polyline at consecutive sub-steps spans a ribbon of quadrilaterals,
 //! each split into two triangles. Every cell whose centre lies under a triangle (in the
 //! board plane) takes the triangle's height there if it is lower than what the cell
 //! holds: the layer is the lowest surface the edge swept over each cell, and the wood
 //! above it is what the cut removes. Because every triangle is rasterized at the cell
-//! centres it covers, no cell is skipped however fast the edge moves; the sub-steps keep
-//! the ribbon on the interpolated path (within a small fraction of a cell). A minimum
+//! centres it covers, no cell is skipped however long a sub-step is. A minimum
 //! does not depend on the order it is taken in, so the layer is the same bytes whatever
 //! the order or the thread.
 
@@ -27,7 +30,9 @@ use nalgebra::{Isometry3, Point3, Vector3};
 /// at most this many cells).
 const MAX_SUBSTEPS: usize = 100_000;
 /// The farthest (in cells) any point of the edge moves between two sub-steps.
-pub const STEP_CELLS: f64 = 4.0;
+pub const STEP_CELLS: f64 = 16.0;
+/// How far (in cells) the ribbon between two sub-steps may stray from the edge's path.
+pub const DEVIATION_CELLS: f64 = 0.1;
 
 /// The edge at one sub-step of the path, in the workpiece frame (m).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,15 +72,19 @@ pub fn sweep(
     let dz = to_workpiece.translation.vector.z;
     let margin = edge.reach + resolution;
     let bounds = edge.bounds();
-    let station = |t: f64, points: &mut Vec<Vector3<f64>>| -> Station {
+    // The tool centre point and the edge's axes at time `t`, in the workpiece frame.
+    let frame = |t: f64| -> (Vector3<f64>, [Vector3<f64>; 2]) {
         let pose = interp.pose(t);
         let p = to_workpiece * Point3::from(pose.position);
         let r = to_workpiece.rotation * pose.orientation;
-        let (x, y) = (r * Vector3::x(), r * Vector3::y() * up);
+        (p.coords, [r * Vector3::x(), r * Vector3::y() * up])
+    };
+    let station = |t: f64, points: &mut Vec<Vector3<f64>>| -> Station {
+        let (p, [x, y]) = frame(t);
         points.clear();
-        points.extend(edge.points.iter().map(|e| p.coords + x * e[0] + y * e[1]));
+        points.extend(edge.points.iter().map(|e| p + x * e[0] + y * e[1]));
         Station {
-            tcp: p.coords,
+            tcp: p,
             corners: [points[0], points[points.len() - 1]],
             low: points.iter().map(|q| q.z).fold(f64::INFINITY, f64::min),
             axes: [x, y],
@@ -100,7 +109,8 @@ pub fn sweep(
             }
         };
         let end = station(t1, &mut next);
-        let n = substeps(&from, &end, &bounds, resolution);
+        let wet = wet_bounds(edge, &prev, &next).unwrap_or(bounds);
+        let n = substeps([&from, &end], frame(0.5 * (t0 + t1)), &wet, resolution);
         for s in 1..n {
             let st = station(t0 + (t1 - t0) * s as f64 / n as f64, &mut cur);
             ribbon(&mut out.layer, &prev, &cur, inv, &extent);
@@ -131,16 +141,59 @@ fn up_sign(path: &CutPath, to_workpiece: &Isometry3<f64>) -> f64 {
     }
 }
 
-/// Sub-steps between two stations so that no point of the edge moves more than
-/// [`STEP_CELLS`] cells: how far a point moves is a convex function of its place on the
-/// edge, so it is largest at a corner of the edge's bounding rectangle `bounds`.
-fn substeps(sa: &Station, sb: &Station, bounds: &[[f64; 2]; 4], resolution: f64) -> usize {
-    let at = |s: &Station, e: &[f64; 2]| s.tcp + s.axes[0] * e[0] + s.axes[1] * e[1];
-    let d = bounds
-        .iter()
-        .map(|e| (at(sb, e) - at(sa, e)).norm())
-        .fold(0.0, f64::max);
-    ((d / (STEP_CELLS * resolution)).ceil() as usize).clamp(1, MAX_SUBSTEPS)
+/// The corners of the rectangle (in the edge's coordinates) holding the part of the edge
+/// that rasterizes between two stations whose edge points are `a` and `b`: the points
+/// below the board's top surface at either, and their neighbours (the quadrilaterals
+/// they span reach below it). `None` when no point is below.
+fn wet_bounds(edge: &EdgeShape, a: &[Vector3<f64>], b: &[Vector3<f64>]) -> Option<[[f64; 2]; 4]> {
+    let wet = |&j: &usize| a[j].z.min(b[j].z) < 0.0;
+    let n = edge.points.len();
+    let first = (0..n).find(wet)?;
+    let last = (0..n).rev().find(wet)?;
+    let part = &edge.points[first.saturating_sub(1)..=(last + 1).min(n - 1)];
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in part {
+        for c in 0..2 {
+            lo[c] = lo[c].min(p[c]);
+            hi[c] = hi[c].max(p[c]);
+        }
+    }
+    Some([
+        [lo[0], lo[1]],
+        [hi[0], lo[1]],
+        [lo[0], hi[1]],
+        [hi[0], hi[1]],
+    ])
+}
+
+/// Sub-steps between two stations `[from, end]` (`mid` the frame half way in time) so that
+/// the ribbon between consecutive sub-steps strays less than [`DEVIATION_CELLS`] from
+/// the path and no point of the edge moves more than [`STEP_CELLS`] cells. How far a
+/// point strays from the straight line between two stations and how far it moves are
+/// convex functions of its place on the edge, so both are largest at a corner of the
+/// edge's bounding rectangle `bounds`. A smooth path strays from its chords by the
+/// square of their length: `n` sub-steps stray `1/n²` of what one does.
+fn substeps(
+    [from, end]: [&Station; 2],
+    mid: (Vector3<f64>, [Vector3<f64>; 2]),
+    bounds: &[[f64; 2]; 4],
+    resolution: f64,
+) -> usize {
+    let at =
+        |(p, x): (Vector3<f64>, [Vector3<f64>; 2]), e: &[f64; 2]| p + x[0] * e[0] + x[1] * e[1];
+    let (mut moved, mut strayed) = (0.0f64, 0.0f64);
+    for e in bounds {
+        let (a, m, b) = (
+            at((from.tcp, from.axes), e),
+            at(mid, e),
+            at((end.tcp, end.axes), e),
+        );
+        moved = moved.max((b - a).norm());
+        strayed = strayed.max((m - (a + b) * 0.5).norm());
+    }
+    let by_move = (moved / (STEP_CELLS * resolution)).ceil();
+    let by_stray = (strayed / (DEVIATION_CELLS * resolution)).sqrt().ceil();
+    (by_move.max(by_stray) as usize).clamp(1, MAX_SUBSTEPS)
 }
 
 /// Rasterizes the ribbon between the edge polylines `a` and `b` (same length), skipping
@@ -176,19 +229,35 @@ fn triangle(layer: &mut Layer, p: [Vector3<f64>; 3], inv: f64, ext: &Extent) {
     let gy = (e1[0] * dz2 - e2[0] * dz1) / det;
     let sign = det.signum();
     // Edge functions, positive inside, with a tolerance relative to each edge's length
-    // so that a centre on an edge shared by two triangles is in at least one: on row y,
-    // edge k is `c + s x >= -tol`.
-    let edges: [([f64; 2], [f64; 2], f64); 3] = [0, 1, 2].map(|k| {
+    // so that a centre on an edge shared by two triangles is in at least one. On row y,
+    // edge k holds for `x >= lo + y dlo` (or `x <=`, by the sign of its slope), or on
+    // every x or none when it runs along the row.
+    let (mut left, mut right) = ([(0.0, 0.0); 3], [(0.0, 0.0); 3]);
+    let (mut nl, mut nr) = (0, 0);
+    let mut along: [(f64, f64, f64); 3] = [(0.0, 0.0, 0.0); 3];
+    let mut na = 0;
+    for k in 0..3 {
         let (a, b) = (v[k], v[(k + 1) % 3]);
-        let d = [b[0] - a[0], b[1] - a[1]];
-        (
-            a,
-            [sign * d[0], sign * d[1]],
-            1e-9 * (d[0].abs() + d[1].abs()),
-        )
-    });
-    let lo = |c: usize| v.iter().map(|q| q[c]).fold(f64::INFINITY, f64::min);
-    let hi = |c: usize| v.iter().map(|q| q[c]).fold(f64::NEG_INFINITY, f64::max);
+        let d = [sign * (b[0] - a[0]), sign * (b[1] - a[1])];
+        let tol = 1e-9 * (d[0].abs() + d[1].abs());
+        // Inside: d0 (y - a1) - d1 (x - a0) >= -tol.
+        let s = -d[1];
+        if s == 0.0 {
+            along[na] = (d[0], a[1], -tol);
+            na += 1;
+        } else {
+            let bound = ((-tol - d[1] * a[0] + d[0] * a[1]) / s, -d[0] / s);
+            if s > 0.0 {
+                left[nl] = bound;
+                nl += 1;
+            } else {
+                right[nr] = bound;
+                nr += 1;
+            }
+        }
+    }
+    let lo = |c: usize| v[0][c].min(v[1][c]).min(v[2][c]);
+    let hi = |c: usize| v[0][c].max(v[1][c]).max(v[2][c]);
     // The covered centres, within the board's cells.
     let span = |c: usize, (a, b): (i32, i32)| {
         let from = (-floor_index(-(lo(c) - 1e-9))).max(a);
@@ -196,19 +265,20 @@ fn triangle(layer: &mut Layer, p: [Vector3<f64>; 3], inv: f64, ext: &Extent) {
         (from, to)
     };
     let ((i0, i1), (j0, j1)) = (span(0, ext.i), span(1, ext.j));
-    for j in j0..=j1 {
+    'rows: for j in j0..=j1 {
         let y = f64::from(j);
+        for &(d0, a1, tol) in &along[..na] {
+            if d0 * (y - a1) < tol {
+                continue 'rows;
+            }
+        }
         // The row's span of x where every edge function holds.
         let (mut xl, mut xr) = (f64::from(i0), f64::from(i1));
-        for (a, d, tol) in &edges {
-            let (c, s) = (d[0] * (y - a[1]) + d[1] * a[0], -d[1]);
-            if s > 0.0 {
-                xl = xl.max((-tol - c) / s);
-            } else if s < 0.0 {
-                xr = xr.min((-tol - c) / s);
-            } else if c < -tol {
-                xr = xl - 1.0;
-            }
+        for &(c, s) in &left[..nl] {
+            xl = xl.max(c + s * y);
+        }
+        for &(c, s) in &right[..nr] {
+            xr = xr.min(c + s * y);
         }
         if xl > xr {
             continue;

@@ -22,7 +22,9 @@ pub const WIDTH_TOLERANCE: f64 = 1e-5;
 /// Depth the correction stops at: within a micrometre of the target.
 pub const DEPTH_TOLERANCE: f64 = 1e-6;
 /// Most simulations one width search runs.
-const MAX_STEPS: usize = 24;
+const MAX_STEPS: usize = 48;
+/// The bracket of a width search closes at this (m): a tenth of a micrometre of offset.
+const OFFSET_RESOLUTION: f64 = 1e-7;
 
 /// What solving a cut's target gave.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -112,37 +114,49 @@ pub fn solve(
     })
 }
 
-/// Regula falsi (Illinois) for the offset whose groove is `want` wide, between `lo`
-/// (width `w_lo >= want`) and `hi` (the surface: width 0).
+/// Regula falsi for the offset whose groove is `want` wide, between `lo` (width
+/// `w_lo >= want`) and `hi` (the surface: width 0), with a bisection step whenever the
+/// same end moved twice running (so the bracket at least halves every other step). The
+/// largest width can jump (a cross-section's run of cut cells reaching a cell farther,
+/// or another cross-section becoming the widest): when the bracket closes on such a
+/// jump, or the steps run out, the bracket's end nearer the target is returned and the
+/// residual says by how much.
 fn search(path: &CutPath, want: f64, (mut lo, w_lo): (f64, f64), mut hi: f64, s: &Setup) -> f64 {
     // f(offset) = width - want: positive at lo, negative at hi.
     let (mut f_lo, mut f_hi) = (w_lo - want, -want);
-    let mut side = 0i8;
-    let mut x = lo;
+    // The end that moved last (+1 lo, -1 hi), and whether the next step bisects.
+    let (mut last, mut bisect) = (0i8, false);
     for _ in 0..MAX_STEPS {
         if f_lo.abs() <= WIDTH_TOLERANCE {
             return lo;
         }
-        x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+        if (hi - lo).abs() <= OFFSET_RESOLUTION {
+            break;
+        }
+        let x = if bisect {
+            0.5 * (lo + hi)
+        } else {
+            (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        };
         let f = groove(path, x, s).width_max - want;
         if f.abs() <= WIDTH_TOLERANCE {
             return x;
         }
-        if f > 0.0 {
+        let moved = if f > 0.0 {
             (lo, f_lo) = (x, f);
-            if side == 1 {
-                f_hi *= 0.5;
-            }
-            side = 1;
+            1
         } else {
             (hi, f_hi) = (x, f);
-            if side == -1 {
-                f_lo *= 0.5;
-            }
-            side = -1;
-        }
+            -1
+        };
+        bisect = !bisect && moved == last;
+        last = moved;
     }
-    x
+    if f_lo.abs() <= f_hi.abs() {
+        lo
+    } else {
+        hi
+    }
 }
 
 #[cfg(test)]
@@ -164,7 +178,7 @@ mod tests {
 
     /// The solved plane reproduces the asked groove: a width within
     /// [`WIDTH_TOLERANCE`] on the simulated groove, a depth within [`DEPTH_TOLERANCE`]
-    /// (the path no deeper than the groove).
+    /// (the path no deeper than the groove by more than the swept ribbon strays from it).
     #[test]
     fn solved_offsets_give_the_asked_depth_or_width() {
         for cut in [
@@ -182,11 +196,22 @@ mod tests {
             let g = simulate(&[&a.path], &setup).grooves.remove(0);
             match s.kind {
                 TargetKind::Width => {
-                    assert!((g.width_max - s.target).abs() <= WIDTH_TOLERANCE, "{cut}: {g:?}");
+                    // Within the tolerance, or at a jump of the width across the target.
+                    let (a, b) = (
+                        groove(&a.path, -10.0 * OFFSET_RESOLUTION, &setup).width_max,
+                        groove(&a.path, 10.0 * OFFSET_RESOLUTION, &setup).width_max,
+                    );
+                    let jump = (a - s.target) * (b - s.target) < 0.0 && (a - b).abs() > 0.01e-3;
+                    assert!(
+                        (g.width_max - s.target).abs() <= WIDTH_TOLERANCE || jump,
+                        "{cut}: {g:?} {a} {b}"
+                    );
                     assert_eq!(g.width_max, s.achieved, "{cut}");
                 }
                 TargetKind::Depth => {
-                    assert!(a.depth <= s.target + 1e-9, "{cut}: path {}", a.depth);
+                    // The ribbon between sub-steps may lie that much above the path.
+                    let stray = crate::simulate::sweep::DEVIATION_CELLS * setup.resolution;
+                    assert!(a.depth <= s.target + stray, "{cut}: path {}", a.depth);
                     assert!((g.depth_max - s.target).abs() <= DEPTH_TOLERANCE, "{cut}: {g:?}");
                 }
             }

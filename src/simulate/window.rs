@@ -6,8 +6,8 @@
 //! look-up each and the board's [`Extent`] a test. The window spans the tiles the layer
 //! holds; outside it the edge never passed, so no cell there is cut.
 
-use super::grid::{cell_of, Heightmap, Layer, TILE};
-use super::measure::Extent;
+use super::grid::{cell_of, floor_index, Heightmap, Layer, TILE};
+use super::measure::{Extent, EPS};
 
 /// The layer's heights and the board's beside them over the layer's tiles.
 #[derive(Debug, Clone)]
@@ -20,6 +20,23 @@ pub struct Window {
     layer: Vec<f32>,
     /// The board's height per cell before the cut, NaN off the board.
     before: Vec<f32>,
+    /// The cells the edge passed more than [`EPS`] below the top surface lie in
+    /// `i.0..=i.1` × `j.0..=j.1` (empty when `i.0 > i.1`): only there can it cut.
+    cut: CellBox,
+}
+
+/// A rectangle of cells, bounds included.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct CellBox {
+    i: (i32, i32),
+    j: (i32, i32),
+}
+
+impl CellBox {
+    const EMPTY: CellBox = CellBox {
+        i: (i32::MAX, i32::MIN),
+        j: (i32::MAX, i32::MIN),
+    };
 }
 
 impl Window {
@@ -41,6 +58,7 @@ impl Window {
                 dims: (0, 0),
                 layer: Vec::new(),
                 before: Vec::new(),
+                cut: CellBox::EMPTY,
             };
         };
         let dims = (
@@ -53,6 +71,7 @@ impl Window {
             dims,
             layer: vec![f32::INFINITY; dims.0 * dims.1],
             before: vec![f32::NAN; dims.0 * dims.1],
+            cut: CellBox::EMPTY,
         };
         for (t, tile) in tiles {
             let board_tile = board.tile(t);
@@ -66,7 +85,15 @@ impl Window {
             let (cols, rows) = (span(extent.i, ci), span(extent.j, cj));
             for r in 0..TILE {
                 let at = (y + r) * dims.0 + x;
-                w.layer[at..at + TILE].copy_from_slice(&tile[r * TILE..(r + 1) * TILE]);
+                let row = &tile[r * TILE..(r + 1) * TILE];
+                w.layer[at..at + TILE].copy_from_slice(row);
+                let deep = |z: &f32| f64::from(*z) < -EPS;
+                if let (Some(a), Some(b)) = (row.iter().position(deep), row.iter().rposition(deep))
+                {
+                    let (j, c) = (cj + r as i32, &mut w.cut);
+                    c.i = (c.i.0.min(ci + a as i32), c.i.1.max(ci + b as i32));
+                    c.j = (c.j.0.min(j), c.j.1.max(j));
+                }
                 if !rows.contains(&r) || cols.is_empty() {
                     continue;
                 }
@@ -80,23 +107,39 @@ impl Window {
         w
     }
 
+    /// False when no cell of the rectangle between the cells of points `a` and `b` (cell
+    /// units: cell `(i, j)` is `[i, i + 1) × [j, j + 1)`) can be cut: the edge passed none
+    /// of them deeper than [`EPS`] below the top surface.
+    pub fn may_cut(&self, a: [f64; 2], b: [f64; 2]) -> bool {
+        let cell = |p: [f64; 2]| (floor_index(p[0]), floor_index(p[1]));
+        let (a, b, c) = (cell(a), cell(b), &self.cut);
+        a.0.max(b.0) >= c.i.0
+            && a.0.min(b.0) <= c.i.1
+            && a.1.max(b.1) >= c.j.0
+            && a.1.min(b.1) <= c.j.1
+    }
+
+    /// The layer's height and the board's before the cut (NaN off the board, or where the
+    /// edge never passed) at the cell holding point `(x, y)` in cell units.
+    #[inline]
+    pub fn probe(&self, x: f64, y: f64) -> (f64, f64) {
+        let (i, j) = (
+            i64::from(floor_index(x)) - i64::from(self.origin.0),
+            i64::from(floor_index(y)) - i64::from(self.origin.1),
+        );
+        if i < 0 || j < 0 || i as usize >= self.dims.0 || j as usize >= self.dims.1 {
+            return (f64::INFINITY, f64::NAN);
+        }
+        let k = j as usize * self.dims.0 + i as usize;
+        (f64::from(self.layer[k]), f64::from(self.before[k]))
+    }
+
     /// The layer's height at cell `(i, j)` (`+inf` where the edge never passed) and the
     /// board's before the cut (`None` off the board, or where the edge never passed).
     #[inline]
     pub fn get(&self, i: i32, j: i32) -> (f64, Option<f64>) {
-        let (x, y) = (
-            i64::from(i) - i64::from(self.origin.0),
-            i64::from(j) - i64::from(self.origin.1),
-        );
-        if x < 0 || y < 0 || x as usize >= self.dims.0 || y as usize >= self.dims.1 {
-            return (f64::INFINITY, None);
-        }
-        let k = y as usize * self.dims.0 + x as usize;
-        let b = self.before[k];
-        (
-            f64::from(self.layer[k]),
-            (!b.is_nan()).then_some(f64::from(b)),
-        )
+        let (z, b) = self.probe(f64::from(i) + 0.5, f64::from(j) + 0.5);
+        (z, (!b.is_nan()).then_some(b))
     }
 }
 
@@ -131,7 +174,14 @@ mod tests {
             (f64::from(-1e-3f32), Some(f64::from(-5e-4f32)))
         );
         assert_eq!(w.get(100, 50).1, None, "off the 10 mm board");
+        assert!(w.may_cut([70.5, 3.5], [70.5, 3.5]) && w.may_cut([-80.0, 2.5], [-2.5, 2.5]));
+        assert!(!w.may_cut([-80.0, 2.0], [-3.5, 7.0]) && !w.may_cut([0.0, 100.0], [120.0, 140.0]));
+        let (z, b) = w.probe(70.5, 3.99);
+        assert_eq!((z, b), (f64::from(-1e-3f32), f64::from(-5e-4f32)));
+        assert!(w.probe(100.5, 50.5).1.is_nan(), "off the board");
+        assert!(w.probe(1e6, 0.0).0.is_infinite());
         let empty = Window::new(&Layer::new(), &board, extent);
+        assert!(!empty.may_cut([0.0, 0.0], [10.0, 10.0]));
         assert_eq!(empty.get(0, 0), (f64::INFINITY, None));
     }
 }
