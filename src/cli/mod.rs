@@ -7,6 +7,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod board_picture;
 pub mod check;
 pub mod color;
 pub mod compile;

@@ -55,8 +55,36 @@ pub fn write(path: &Path, svg: &str) -> Result<Option<String>, String> {
 
 /// Rasterises `svg` into PNG bytes, and a warning when there were no fonts for its text.
 pub fn to_png(svg: &str) -> Result<(Vec<u8>, Option<String>), String> {
-    use resvg::{tiny_skia, usvg};
-    let mut opt = usvg::Options::default();
+    use resvg::tiny_skia;
+    let (tree, warning) = parse(svg)?;
+    let size = tree.size().to_int_size().scale_by(PNG_SCALE);
+    let size = size.ok_or("the picture is too large for a PNG")?;
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
+        .ok_or("the picture is too large for a PNG")?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    draw(&tree, PNG_SCALE, &mut pixmap);
+    let png = pixmap
+        .encode_png()
+        .map_err(|e| format!("cannot encode the PNG: {e}"))?;
+    Ok((png, warning))
+}
+
+/// Draws `svg` over `pixmap`, `scale` pixels per SVG unit; returns a warning when it has
+/// text and the system has no fonts for it.
+pub fn render_onto(
+    svg: &str,
+    scale: f32,
+    pixmap: &mut resvg::tiny_skia::Pixmap,
+) -> Result<Option<String>, String> {
+    let (tree, warning) = parse(svg)?;
+    draw(&tree, scale, pixmap);
+    Ok(warning)
+}
+
+/// Parses `svg` with the system's fonts (`sans-serif` set to a sans-serif face the
+/// system has), and a warning when it has text and there are no fonts.
+fn parse(svg: &str) -> Result<(resvg::usvg::Tree, Option<String>), String> {
+    let mut opt = resvg::usvg::Options::default();
     let fonts = opt.fontdb_mut();
     fonts.load_system_fonts();
     // `sans-serif` is Arial to fontdb; use a sans-serif face the system has.
@@ -70,21 +98,13 @@ pub fn to_png(svg: &str) -> Result<(Vec<u8>, Option<String>), String> {
     }
     let warning = (fonts.is_empty() && svg.contains("<text"))
         .then(|| "warning: no fonts found on this system: the PNG has no text".to_string());
-    let tree = usvg::Tree::from_str(svg, &opt).map_err(|e| format!("the picture: {e}"))?;
-    let size = tree.size().to_int_size().scale_by(PNG_SCALE);
-    let size = size.ok_or("the picture is too large for a PNG")?;
-    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
-        .ok_or("the picture is too large for a PNG")?;
-    pixmap.fill(tiny_skia::Color::WHITE);
-    resvg::render(
-        &tree,
-        tiny_skia::Transform::from_scale(PNG_SCALE, PNG_SCALE),
-        &mut pixmap.as_mut(),
-    );
-    let png = pixmap
-        .encode_png()
-        .map_err(|e| format!("cannot encode the PNG: {e}"))?;
-    Ok((png, warning))
+    let tree = resvg::usvg::Tree::from_str(svg, &opt).map_err(|e| format!("the picture: {e}"))?;
+    Ok((tree, warning))
+}
+
+fn draw(tree: &resvg::usvg::Tree, scale: f32, pixmap: &mut resvg::tiny_skia::Pixmap) {
+    let t = resvg::tiny_skia::Transform::from_scale(scale, scale);
+    resvg::render(tree, t, &mut pixmap.as_mut());
 }
 
 #[cfg(test)]

@@ -7,7 +7,9 @@
 //! the failing cuts marked red (a maker previews to see what is wrong). Nothing is
 //! written when the program does not evaluate (front-end errors) or names a library
 //! that does not load. The SVG (or the PNG rendered from it, [`picture`]) is written
-//! atomically; `-o -` writes the SVG to standard output. Exit code 0 when the program
+//! atomically; `-o -` writes the SVG to standard output. The cuts are simulated
+//! ([`crate::simulate`]) for the grooves' outlines unless `--no-grooves`, at cells of a
+//! quarter of the top view's pixel ([`groove_cell`]). Exit code 0 when the program
 //! compiles, 1 when it has errors (the preview is still written when there is something
 //! to show), 2 on usage or I/O errors.
 
@@ -24,7 +26,9 @@ use crate::diag::Diagnostic;
 use crate::drawing::Drawing;
 use crate::motion::plan::JointFailure;
 use crate::motion::{self, MotionConfig, Thresholds, Trajectory};
-use crate::preview::{render_svg, Preview};
+use crate::preview::{render_svg, top_mm_per_px, Preview};
+use crate::simulate::report::simulate_cuts;
+use crate::simulate::{Groove, Setup, DEFAULT_RESOLUTION};
 use crate::skills::SkillModel;
 use clap::Args;
 use std::collections::BTreeMap;
@@ -44,6 +48,11 @@ pub struct PreviewArgs {
     /// stdout (on stderr with `-o -`).
     #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
     pub message_format: MessageFormat,
+    /// Leave out the simulated groove outlines (the edges of each cut's groove, as
+    /// `carvec simulate` carves it, at cells of a quarter of the top view's pixel): a
+    /// faster preview of a large program.
+    #[arg(long)]
+    pub no_grooves: bool,
 }
 
 /// What the failed compile leaves to show: adapted cuts, travel if motion builds, and
@@ -130,6 +139,17 @@ fn salvage(drawing: &Drawing, model: &SkillModel) -> Salvage {
     }
 }
 
+/// Largest cell (m) the outlines are simulated at.
+const GROOVE_CELL_MAX: f64 = 1e-3;
+
+/// The cell size (m) the grooves' outlines are simulated at for a top view of
+/// `mm_per_px`: a quarter of a pixel (half a pixel of the PNG), no finer than `carvec
+/// simulate`'s default (0.1 mm, the same outlines as its widths on a board up to about
+/// 290 mm across) and no coarser than 1 mm.
+pub fn groove_cell(mm_per_px: f64) -> f64 {
+    (mm_per_px * 1e-3 / 4.0).clamp(DEFAULT_RESOLUTION, GROOVE_CELL_MAX)
+}
+
 /// Runs `carvec preview`.
 pub fn run(args: PreviewArgs) -> ExitCode {
     let report = build(&args);
@@ -187,11 +207,13 @@ pub fn build(args: &PreviewArgs) -> Report {
             format!(", {} failing (red)", s.problems.len())
         }
     );
-    let preview = Preview {
+    let grooves: Vec<Groove>;
+    let mut preview = Preview {
         title,
         drawing: &drawing,
         model,
         cuts: &s.cuts,
+        grooves: &[],
         trajectory: s.trajectory.as_ref(),
         problems: s.problems.clone(),
         out_of_distribution: s
@@ -202,6 +224,12 @@ pub fn build(args: &PreviewArgs) -> Report {
             .collect(),
         note: s.note.clone(),
     };
+    if !args.no_grooves {
+        let cell = groove_cell(top_mm_per_px(&preview));
+        let setup = Setup::new(&drawing.settings, cell).expect("within the accepted range");
+        grooves = simulate_cuts(&s.cuts, &setup).grooves;
+        preview.grooves = &grooves;
+    }
     let svg = render_svg(&preview);
     match picture::write(&args.output, &svg) {
         Ok(Some(warning)) => report.errors.push(warning),

@@ -5,10 +5,13 @@
 //! heightmap of the board at `--resolution` ([`crate::simulate`]) and prints one row per
 //! cut: length, width and depth (mean and max over the groove's cross-sections), volume
 //! and where the edge's corners were in the wood; `--json` prints
-//! [`crate::simulate::report::SimulationReport`] instead (`docs/simulation.md`).
+//! [`crate::simulate::report::SimulationReport`] instead (`docs/simulation.md`). With
+//! `-o board.png` it also draws the carved board, a shaded relief or a depth map
+//! (`--picture`, [`super::board_picture`]).
 //! Diagnostics go to stderr. Exit code 0 when the program has no errors, 1 when it has,
 //! 2 when the file cannot be read or a flag is wrong.
 
+use super::board_picture::{PictureKind, Request};
 use super::check::{load_with_library, print_diagnostics_to, MessageFormat};
 use super::table::{render, stdout_colour, Style};
 use crate::compile::program::adapt_all;
@@ -36,10 +39,36 @@ pub struct SimulateArgs {
     pub message_format: MessageFormat,
     #[arg(long, value_name = "ORDER", value_parser = ["program", "nearest"], help = super::check::ORDER_HELP)]
     pub order: Option<String>,
+    /// Also draw the carved board into this PNG: the board to scale (`--px-per-mm`), y
+    /// up, a scale bar and legend below it; the table (or JSON) is printed as without it.
+    #[arg(short, long, value_name = "FILE.png")]
+    pub output: Option<PathBuf>,
+    /// The picture `-o` draws: `relief`, the board shaded as a map's relief (light from
+    /// the north-west, azimuth 315°, altitude 45°, north = the board's +y), or `depth`,
+    /// the depth below the surface on a colour ramp with its legend. [default: relief]
+    #[arg(long, value_enum, value_name = "KIND", requires = "output")]
+    pub picture: Option<PictureKind>,
+    /// Pixels per millimetre of the picture (0.05 to 100, at most 40 Mpx) [default: 4,
+    /// halved until the board fits in 4 Mpx: 2 for a 600 × 600 mm board].
+    #[arg(long, value_name = "PX", requires = "output")]
+    pub px_per_mm: Option<f64>,
 }
 
 /// Runs `carvec simulate`.
 pub fn run(args: SimulateArgs) -> ExitCode {
+    let picture = match &args.output {
+        None => None,
+        Some(path) => {
+            let kind = args.picture.unwrap_or(PictureKind::Relief);
+            match Request::new(path, kind, args.px_per_mm) {
+                Ok(r) => Some(r),
+                Err(m) => {
+                    eprintln!("error: {m}");
+                    return ExitCode::from(2);
+                }
+            }
+        }
+    };
     let with = match load_with_library(&args.file, args.message_format) {
         Ok(w) => w,
         Err(code) => return code,
@@ -57,6 +86,35 @@ pub fn run(args: SimulateArgs) -> ExitCode {
     ev.diagnostics.extend(diags);
     print_diagnostics_to(&ev.diagnostics, &ev.sources, args.message_format, true);
     let sim = simulate_cuts(&cuts, &setup);
+    if let Some(req) = &picture {
+        let size = drawing.settings.workpiece.size;
+        match super::board_picture::write(req, &sim.board, &setup, size) {
+            Ok(d) => {
+                if let Some(w) = &d.warning {
+                    eprintln!("{w}");
+                }
+                eprintln!(
+                    "{}: {} of the board, {} × {} px at {} px/mm (picture {} × {} px with its \
+                     legend) -> {}",
+                    super::check::shown(&args.file),
+                    match req.kind {
+                        PictureKind::Relief => "relief",
+                        PictureKind::Depth => "depth map",
+                    },
+                    d.board_px.0,
+                    d.board_px.1,
+                    d.px_per_mm,
+                    d.picture_px.0,
+                    d.picture_px.1,
+                    req.path.display()
+                );
+            }
+            Err(m) => {
+                eprintln!("error: {m}");
+                return ExitCode::from(2);
+            }
+        }
+    }
     let r = report(&drawing, &ev.sources, &cuts, &setup, &sim);
     super::check::print_result(
         args.json,

@@ -90,6 +90,7 @@ pub fn run(args: WatchArgs) -> ExitCode {
         file: file.clone(),
         output: output.clone(),
         message_format: args.message_format,
+        no_grooves: false,
     };
     let once = || match build {
         Build::Preview => super::preview::build(&preview),

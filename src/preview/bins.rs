@@ -83,6 +83,7 @@ mod tests {
             component: Some(0),
             drawn: Vec::new(),
             path,
+            edges: Vec::new(),
         };
         let runs: Vec<(usize, Vec<f64>)> = bins
             .runs(&c)

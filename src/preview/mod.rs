@@ -3,7 +3,9 @@
 //! A top view to scale in the workpiece frame (board outline, the drawn curves, the
 //! adapted cutting paths coloured by depth, travel dashed, cut numbers, axes in mm, a
 //! scale bar and a depth legend) and below it a side view: depth and tool angle along
-//! every cut over the cut's normalised time. Cuts that fail a check (or could not be
+//! every cut over the cut's normalised time. When the preview is given the cuts' simulated
+//! grooves ([`crate::simulate`]), the top view outlines each groove where it meets the
+//! wood (the ends of its cross-sections). Cuts that fail a check (or could not be
 //! adapted) are outlined and labelled in red, so that a program which does not compile
 //! can still be looked at. The SVG is written by hand (as `skills plot` is): the picture
 //! is a few element kinds, and fixed-precision numbers make the bytes deterministic;
@@ -32,6 +34,8 @@ pub struct Preview<'a> {
     pub model: &'a SkillModel,
     /// The cuts that adapted, in program order.
     pub cuts: &'a [AdaptedCut],
+    /// The simulated groove of each of `cuts` (same order), or none: then no outlines.
+    pub grooves: &'a [crate::simulate::Groove],
     /// The joined trajectory, when motion could build it (travel comes from it).
     pub trajectory: Option<&'a Trajectory>,
     /// What fails at each cut (check names, "not adapted"): these cuts are marked red.
@@ -62,6 +66,8 @@ struct CutView {
     component: Option<usize>,
     drawn: Vec<(f64, f64)>,
     path: Vec<PathPoint>,
+    /// The simulated groove's outline (mm): runs of its left and right edges.
+    edges: Vec<[Vec<(f64, f64)>; 2]>,
 }
 
 /// A travel or home move projected on the board plane (mm).
@@ -102,9 +108,18 @@ fn scene(p: &Preview) -> Scene {
                 component: None,
                 drawn,
                 path: Vec::new(),
+                edges: Vec::new(),
             }
         })
         .collect();
+    for (a, g) in p.cuts.iter().zip(p.grooves) {
+        let mm = |q: &[f64; 2]| (q[0] * 1e3, q[1] * 1e3);
+        cuts[a.index].edges = g
+            .edges
+            .iter()
+            .map(|run| [0, 1].map(|s| run.iter().map(|e| mm(&e[s])).collect()))
+            .collect();
+    }
     for a in p.cuts {
         let total = a.path.duration().max(1e-12);
         let view = &mut cuts[a.index];
@@ -204,6 +219,12 @@ fn scene(p: &Preview) -> Scene {
         extent,
         max_depth,
     }
+}
+
+/// Millimetres per SVG pixel in the top view of `p`: the finest detail it can show (the
+/// CLI simulates the grooves' outlines at a quarter of it).
+pub fn top_mm_per_px(p: &Preview) -> f64 {
+    1.0 / top::TopView::layout(&scene(p)).px_per_mm()
 }
 
 /// Renders the preview as a standalone SVG document.

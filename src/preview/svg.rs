@@ -63,17 +63,19 @@ const RAMP: [(u8, u8, u8); 7] = [
 
 /// The colour of `t` in [0, 1] on the depth ramp, as `#rrggbb`.
 pub fn ramp(t: f64) -> String {
-    let t = t.clamp(0.0, 1.0) * (RAMP.len() - 1) as f64;
+    let (r, g, b) = ramp_rgb(t);
+    format!("#{r:02x}{g:02x}{b:02x}")
+}
+
+/// The colour of `t` in [0, 1] on the depth ramp, as red, green and blue (the depth
+/// map of `carvec simulate -o` uses it too).
+pub fn ramp_rgb(t: f64) -> (u8, u8, u8) {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) } * (RAMP.len() - 1) as f64;
     let i = (t.floor() as usize).min(RAMP.len() - 2);
     let f = t - i as f64;
     let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * f).round() as u8;
     let (a, b) = (RAMP[i], RAMP[i + 1]);
-    format!(
-        "#{:02x}{:02x}{:02x}",
-        mix(a.0, b.0),
-        mix(a.1, b.1),
-        mix(a.2, b.2)
-    )
+    (mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
 /// Colours for skills (by library index) in the side view.

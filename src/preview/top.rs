@@ -11,6 +11,8 @@ const TOP: f64 = 58.0;
 const PLOT_W: f64 = 720.0;
 const PLOT_H: f64 = 520.0;
 const LEGEND_W: f64 = 230.0;
+/// How a groove's simulated edge is drawn.
+const GROOVE_EDGE: &str = "stroke=\"#8a5a20\" stroke-width=\"0.7\"";
 /// Labels at most about this many cut numbers; denser drawings number every k-th cut.
 const MAX_LABELS: usize = 120;
 
@@ -43,6 +45,11 @@ impl TopView {
             width: LEFT + plot_w.max(560.0) + 24.0 + LEGEND_W,
             height: TOP + plot_h + 64.0,
         }
+    }
+
+    /// SVG pixels per millimetre.
+    pub fn px_per_mm(&self) -> f64 {
+        self.scale
     }
 
     fn x(&self, x: f64) -> f64 {
@@ -194,6 +201,15 @@ impl TopView {
                 );
             }
         }
+        for run in &c.edges {
+            for (side, edge) in ["left", "right"].iter().zip(run) {
+                let _ = writeln!(
+                    out,
+                    "<polyline class=\"groove-edge\" data-side=\"{side}\" points=\"{}\" fill=\"none\" {GROOVE_EDGE}/>",
+                    points(&thin(&self.px(edge), 0.8))
+                );
+            }
+        }
         let _ = writeln!(
             out,
             "<polyline class=\"drawn\" points=\"{}\" fill=\"none\" stroke=\"#222\" stroke-width=\"0.5\"/>",
@@ -298,7 +314,7 @@ impl TopView {
             n(sc.max_depth)
         );
         y += 30.0;
-        let entries: [(&str, &str); 5] = [
+        let mut entries: Vec<(&str, &str)> = vec![
             ("stroke=\"#222\" stroke-width=\"0.8\"", "drawn curve"),
             (
                 "stroke=\"#b8b8b8\" stroke-width=\"0.8\"",
@@ -317,6 +333,9 @@ impl TopView {
                 "fails a check",
             ),
         ];
+        if sc.cuts.iter().any(|c| !c.edges.is_empty()) {
+            entries.insert(2, (GROOVE_EDGE, "groove edge (simulated)"));
+        }
         for (style, label) in entries {
             let _ = writeln!(
                 out,

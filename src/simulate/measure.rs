@@ -13,7 +13,9 @@
 //! - **volume**: the wood above the swept surface, summed over the cells;
 //! - **corners in wood**: where along the groove a corner of the edge was below the wood's
 //!   surface. A carver keeps the corners out: buried, they tear the groove's sides
-//!   instead of cutting them, and the groove is as wide as the tool.
+//!   instead of cutting them, and the groove is as wide as the tool;
+//! - **edges**: the two ends of every cross-section's groove on the board, the groove's
+//!   outline as `carvec preview` draws it.
 
 use super::edge::EdgeShape;
 use super::grid::{cell_of, floor_index, Heightmap, Layer, TILE};
@@ -53,6 +55,11 @@ pub struct Groove {
     pub volume: f64,
     /// Where a corner of the edge was in the wood, in order along the groove.
     pub corners_in_wood: Vec<CornerSpan>,
+    /// The groove's edges: runs of consecutive cross-sections that cut wood, each
+    /// cross-section's `[left, right]` ends (`[x, y]` in the workpiece frame, m; left
+    /// of the path's direction first). Not in the JSON forms.
+    #[serde(skip)]
+    pub edges: Vec<Vec<[[f64; 2]; 2]>>,
 }
 
 impl Groove {
@@ -125,7 +132,15 @@ impl Wood<'_> {
     }
 }
 
-/// One cross-section: (width, depth), or `None` where the cut removes no wood.
+/// One cross-section, where the cut removes wood.
+struct Section {
+    width: f64,
+    depth: f64,
+    /// The groove's ends, left and right of the path (m).
+    ends: [[f64; 2]; 2],
+}
+
+/// One cross-section, or `None` where the cut removes no wood.
 fn section(
     wood: &Wood,
     layer: &Layer,
@@ -133,7 +148,7 @@ fn section(
     normal: [f64; 2],
     step: f64,
     (seed, reach): (usize, usize),
-) -> Option<(f64, f64)> {
+) -> Option<Section> {
     // (layer - before, after) at sample m: negative where wood is removed.
     let at = |m: i64| -> Option<(f64, f64)> {
         let s = m as f64 * step;
@@ -165,11 +180,16 @@ fn section(
         };
         inside as f64 + frac.clamp(0.0, 1.0) * (outside - inside) as f64
     };
-    let width = (side(hi, hi + 1) - side(lo, lo - 1)) * step;
+    let (left, right) = (side(hi, hi + 1) * step, side(lo, lo - 1) * step);
     let depth = (lo..=hi)
         .filter_map(|m| at(m).map(|v| -v.1))
         .fold(0.0, f64::max);
-    Some((width, depth))
+    let end = |s: f64| [centre[0] + s * normal[0], centre[1] + s * normal[1]];
+    Some(Section {
+        width: left - right,
+        depth,
+        ends: [end(left), end(right)],
+    })
 }
 
 /// Measures the groove `swept` leaves in `board` (before the cut), `edge` the edge it
@@ -199,6 +219,8 @@ pub fn measure(
         (reach / resolution).ceil() as usize + 2,
     );
     let (mut widths, mut depths, mut first, mut last) = (Vec::new(), Vec::new(), None, 0.0);
+    let mut edges: Vec<Vec<[[f64; 2]; 2]>> = Vec::new();
+    let mut run: Vec<[[f64; 2]; 2]> = Vec::new();
     // Cross-sections only where the edge can have passed: within its reach along the
     // path of the stations where it dips below the board's top.
     let dipping: Vec<usize> = (0..st.len()).filter(|&k| st[k].low < 0.0).collect();
@@ -222,16 +244,22 @@ pub fn measure(
         while next <= along[k] {
             let u = (next - along[k - 1]) / len;
             let c = [xy[k - 1][0] + u * t[0] * len, xy[k - 1][1] + u * t[1] * len];
-            if let Some((w, d)) =
-                section(&wood, &swept.layer, c, [-t[1], t[0]], resolution, samples)
-            {
-                widths.push(w);
-                depths.push(d);
-                first.get_or_insert(next);
-                last = next;
+            match section(&wood, &swept.layer, c, [-t[1], t[0]], resolution, samples) {
+                Some(s) => {
+                    widths.push(s.width);
+                    depths.push(s.depth);
+                    run.push(s.ends);
+                    first.get_or_insert(next);
+                    last = next;
+                }
+                None if !run.is_empty() => edges.push(std::mem::take(&mut run)),
+                None => {}
             }
             next += resolution;
         }
+    }
+    if !run.is_empty() {
+        edges.push(run);
     }
     let start = first.unwrap_or(0.0);
     let mean = |v: &[f64]| {
@@ -275,6 +303,7 @@ pub fn measure(
         depth_max: max(&depths),
         volume: 0.0,
         corners_in_wood: corners,
+        edges,
     }
 }
 

@@ -17,6 +17,7 @@
 pub mod edge;
 pub mod grid;
 pub mod measure;
+pub mod picture;
 pub mod report;
 pub mod sweep;
 pub mod target;

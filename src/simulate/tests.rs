@@ -86,6 +86,16 @@ fn a_straight_cut_at_constant_depth_is_the_edge_s_circular_segment() {
         let v = area * 30.0 * MM;
         assert!((g.volume - v).abs() < 0.01 * v, "{} vs {v}", g.volume);
         assert!(g.corners_in_wood.is_empty(), "{:?}", g.corners_in_wood);
+        // The edges: one run, left of the path (+y, the cut runs along +x) and right of
+        // it, half the chord either side of y = 20.03 mm, from x = 10 to 40 mm.
+        assert_eq!(g.edges.len(), 1, "d {d}");
+        let run = &g.edges[0];
+        for [l, r] in run {
+            assert!((l[1] - (20.03 * MM + chord / 2.0)).abs() < res, "{l:?}");
+            assert!((r[1] - (20.03 * MM - chord / 2.0)).abs() < res, "{r:?}");
+        }
+        let (a, b) = (run[0][0][0], run[run.len() - 1][0][0]);
+        assert!((a - 10.0 * MM).abs() < 2.0 * res && (b - 40.0 * MM).abs() < 2.0 * res);
     }
 }
 

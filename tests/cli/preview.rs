@@ -1,5 +1,6 @@
 //! `carvec preview`: the SVG parses, has one cut path per cut, the cut numbers and one
-//! travel per gap; failing cuts are marked; bad input writes nothing.
+//! travel per gap; the simulated grooves are outlined their width apart; failing cuts are
+//! marked; bad input writes nothing.
 
 use std::path::Path;
 
@@ -182,4 +183,92 @@ fn bad_input_writes_nothing_and_keeps_an_existing_file() {
     let (code, err) = preview("examples/rope.carve", &missing);
     assert_eq!(code, 2, "I/O error: {err}");
     assert!(err.contains("cannot write"), "{err}");
+}
+
+/// The points of a polyline, `(x, y)` in SVG pixels.
+fn polyline(n: &roxmltree::Node) -> Vec<(f64, f64)> {
+    n.attribute("points")
+        .unwrap()
+        .split(' ')
+        .map(|p| {
+            let (x, y) = p.split_once(',').unwrap();
+            (x.parse().unwrap(), y.parse().unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn groove_outlines_are_the_simulated_grooves_edges() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rope.svg");
+    let (code, err) = preview("examples/rope.carve", &out);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    assert!(
+        text.contains(">groove edge (simulated)</text>"),
+        "a legend entry"
+    );
+    // The board, 220 × 70 mm: SVG pixels to workpiece millimetres.
+    let board = with_class(&doc, "board")[0];
+    let a = |k: &str| -> f64 { board.attribute(k).unwrap().parse().unwrap() };
+    let s = a("width") / 220.0;
+    assert!((a("height") / 70.0 - s).abs() < 1e-3);
+    let mm = |(x, y): (f64, f64)| ((x - a("x")) / s, 70.0 - (y - a("y")) / s);
+    let (code, json, err) = carvec(&["simulate", "examples/rope.carve", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let sim: serde_json::Value = serde_json::from_str(&json).unwrap();
+    for c in with_class(&doc, "cut") {
+        let k = data_cut(&c);
+        let edges: Vec<(String, Vec<(f64, f64)>)> = c
+            .children()
+            .filter(|n| n.attribute("class") == Some("groove-edge"))
+            .map(|n| {
+                let side = n.attribute("data-side").unwrap().to_string();
+                (side, polyline(&n).into_iter().map(mm).collect())
+            })
+            .collect();
+        let side = |name: &str| -> Vec<(f64, f64)> {
+            edges
+                .iter()
+                .filter(|(s, _)| s == name)
+                .flat_map(|(_, p)| p.iter().copied())
+                .collect()
+        };
+        let (left, right) = (side("left"), side("right"));
+        assert!(!left.is_empty() && !right.is_empty(), "cut {k} outlined");
+        // The fillets (cuts 18 to 23) run along +x: their left edge is above their
+        // right one by the groove's width, in the middle third of the cut.
+        if k >= 18 {
+            let x0 = left.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+            let x1 = left.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+            let middle = |pts: &[(f64, f64)]| -> f64 {
+                let ys: Vec<f64> = pts
+                    .iter()
+                    .filter(|p| p.0 > x0 + (x1 - x0) / 3.0 && p.0 < x1 - (x1 - x0) / 3.0)
+                    .map(|p| p.1)
+                    .collect();
+                ys.iter().sum::<f64>() / ys.len() as f64
+            };
+            let width = middle(&left) - middle(&right);
+            // Between the groove's mean width (its tapering ends included) and its
+            // largest, as `carvec simulate` measures them.
+            let w = |f: &str| sim["cuts"][k][f].as_f64().unwrap() * 1e3;
+            let (mean, widest) = (w("width_mean"), w("width_max"));
+            assert!(
+                width > mean - 0.2 && width < widest + 0.2,
+                "cut {k}: {width} vs {mean} to {widest} mm"
+            );
+        }
+    }
+    let (code, _, err) = carvec(&[
+        "preview",
+        "examples/rope.carve",
+        "-o",
+        out.to_str().unwrap(),
+        "--no-grooves",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(!text.contains("groove-edge") && !text.contains("groove edge"));
 }

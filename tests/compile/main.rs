@@ -1,7 +1,7 @@
 //! The compiler from drawing to trajectory: adapting cuts, timing, the examples and the
 //! standard patterns' examples (evaluated and compiled, snapshotted), every carve block of
 //! the README and `docs/` and the figures they quote, the streamed compile,
-//! the compile diagnostics, `carvec import` of SVG drawings, the `.json` distribution, the fixture's reach and the tool's
+//! the compile diagnostics, `carvec simulate`'s pictures, `carvec import` of SVG drawings, the `.json` distribution, the fixture's reach and the tool's
 //! flange-to-TCP transform as the output headers give it.
 //!
 //! One integration-test crate of several (see `docs/architecture.md`, "Tests"): each file
@@ -25,6 +25,7 @@ mod order;
 mod programs;
 mod programs_arms;
 mod simulate;
+mod simulate_picture;
 mod stream;
 mod streaming;
 mod study_table;
