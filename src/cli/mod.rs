@@ -48,7 +48,10 @@ pub mod watch;
     carvec explain examples/rope.carve --json              the same with observations, frames, weights\n  \
     carvec simulate examples/rope.carve                    per cut: groove length, width, depth, volume\n  \
     carvec simulate examples/rope.carve --json             the same as JSON (--resolution 0.05 for finer cells)\n  \
-    carvec preview examples/rope.carve -o rope.svg         top and side view of what will be carved\n  \
+    carvec simulate examples/rope.carve -o rope.png        the carved board: shaded relief, to scale\n  \
+    \x20                                                      (light: NW, 315° at 45°; --picture depth)\n  \
+    carvec preview examples/rope.carve -o rope.svg         top and side view of what will be carved,\n  \
+    \x20                                                      each groove outlined (--no-grooves: faster)\n  \
     carvec preview examples/rope.carve -o rope.png         the same as a PNG picture\n  \
     carvec watch examples/rope.carve -o rope.svg           preview (or compile) again on every save\n  \
     carvec demos synth --seed 7 -o demos/                  generate the synthetic demonstrations\n  \
@@ -125,15 +128,18 @@ pub enum Command {
     /// Run the language server on stdin/stdout, for editors (see docs/editors.md).
     /// Example: `carvec lsp`
     Lsp(lsp::LspArgs),
-    /// Draw what a program will carve as an SVG: top view to scale, depth and tool
-    /// angle along each cut; failing cuts marked red.
+    /// Draw what a program will carve as an SVG: top view to scale with each cut's
+    /// simulated groove outlined (`--no-grooves` to leave them out), depth and tool angle
+    /// along each cut; failing cuts marked red.
     /// Example: `carvec preview rope.carve -o rope.svg`
     Preview(preview::PreviewArgs),
     /// Simulate the carving: sweep each cut's edge (the `tool` statement's gouge,
     /// chisel or V-tool) along its path through a heightmap of the board, in the order
     /// carved, and measure every groove as the study did: length, width and depth (mean
     /// and max), volume, and where the edge's corners were in the wood (`--json` for
-    /// tools; see docs/simulation.md).
+    /// tools); `-o board.png` also draws the carved board to scale, a shaded relief lit
+    /// from the north-west (azimuth 315°, altitude 45°) or a depth map (`--picture
+    /// depth`) (see docs/simulation.md).
     /// Example: `carvec simulate rope.carve`
     Simulate(simulate::SimulateArgs),
     /// Show or plot a skill library.
