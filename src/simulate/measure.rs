@@ -221,6 +221,10 @@ pub fn measure(
     let (mut widths, mut depths, mut first, mut last) = (Vec::new(), Vec::new(), None, 0.0);
     let mut edges: Vec<Vec<[[f64; 2]; 2]>> = Vec::new();
     let mut run: Vec<[[f64; 2]; 2]> = Vec::new();
+    // The direction of the last cross-section on the edges: where the path turns back
+    // on itself (a retract pulling back), its cross-sections would swap the edges' sides,
+    // so they are left off the edges (not off the measurements).
+    let mut forward: Option<[f64; 2]> = None;
     // Cross-sections only where the edge can have passed: within its reach along the
     // path of the stations where it dips below the board's top.
     let dipping: Vec<usize> = (0..st.len()).filter(|&k| st[k].low < 0.0).collect();
@@ -248,7 +252,15 @@ pub fn measure(
                 Some(s) => {
                     widths.push(s.width);
                     depths.push(s.depth);
-                    run.push(s.ends);
+                    let back = forward.is_some_and(|f| f[0] * t[0] + f[1] * t[1] < 0.0);
+                    if back {
+                        if !run.is_empty() {
+                            edges.push(std::mem::take(&mut run));
+                        }
+                    } else {
+                        run.push(s.ends);
+                        forward = Some(t);
+                    }
                     first.get_or_insert(next);
                     last = next;
                 }
