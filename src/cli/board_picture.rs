@@ -8,7 +8,9 @@
 //! its colour ramp from 0 to the deepest point; the picture is at least [`MIN_WIDTH`]
 //! wide for the legend to fit (white to the right of a narrower board). The scale is
 //! in the file too: its `pHYs` chunk (pixels per metre) and `tEXt` chunks
-//! (`carvec-px-per-mm`, `carvec-area-mm`, `carvec-depth-max-mm`, `carvec-light`).
+//! (`carvec-px-per-mm`, `carvec-area-mm`, and `carvec-light` for the relief,
+//! `carvec-depth-max-mm` for the depth map). A pixel takes 8 bytes while it is drawn (its
+//! height and its colour): 320 MB at the largest picture, 40 Mpx.
 //!
 //! Without `--px-per-mm` the scale is [`DEFAULT_PX_PER_MM`], halved until the board fits
 //! in [`DEFAULT_MAX_PIXELS`]; asked for, any scale up to [`MAX_PX_PER_MM`] whose picture
@@ -19,7 +21,7 @@ use super::output::{is_stdout, write_atomic};
 use super::picture::{kind_of, render_onto, Kind};
 use crate::preview::svg::{n, ramp, xml};
 use crate::simulate::measure::EPS;
-use crate::simulate::picture::{Light, Raster};
+use crate::simulate::picture::{Light, Raster, Sample};
 use crate::simulate::{Heightmap, Setup};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -248,26 +250,33 @@ pub fn write(
     let area = area(board, size, setup.resolution)?;
     let s = scale(req.px_per_mm, area)?;
     let light = Light::default();
-    let raster = Raster::new(board, setup.resolution, area, s);
-    let pixels = match req.kind {
-        PictureKind::Relief => raster.relief(light),
-        PictureKind::Depth => raster.depth(),
+    let sample = match req.kind {
+        PictureKind::Relief => Sample::Mean,
+        PictureKind::Depth => Sample::Deepest,
     };
+    let raster = Raster::new(board, setup.resolution, area, s, sample);
     let (bw, bh) = (raster.width as u32, raster.height as u32);
     let size = (bw.max(MIN_WIDTH), bh + LEGEND_H);
     let too_large = || format!("a picture of {} × {} pixels is too large", size.0, size.1);
     let mut pixmap = Pixmap::new(size.0, size.1).ok_or_else(too_large)?;
     pixmap.fill(Color::WHITE);
     let data = pixmap.data_mut();
-    for (k, p) in pixels.iter().enumerate() {
+    let mut put = |k: usize, p: [u8; 3]| {
         let (r, c) = (k / raster.width, k % raster.width);
         let at = (r * size.0 as usize + c) * 4;
-        data[at..at + 3].copy_from_slice(p);
+        data[at..at + 3].copy_from_slice(&p);
+    };
+    match req.kind {
+        PictureKind::Relief => raster
+            .relief(light)
+            .enumerate()
+            .for_each(|(k, p)| put(k, p)),
+        PictureKind::Depth => raster.depth().enumerate().for_each(|(k, p)| put(k, p)),
     }
     let depth_max = raster.depth_max();
     let svg = legend(req.kind, size, bh, s, depth_max);
     let warning = render_onto(&svg, 1.0, &mut pixmap)?;
-    let text = [
+    let mut text = vec![
         (
             "Title",
             match req.kind {
@@ -279,15 +288,17 @@ pub fn write(
         ("Software", format!("carvec {}", env!("CARGO_PKG_VERSION"))),
         ("carvec-px-per-mm", label(s)),
         ("carvec-area-mm", area.map(|v| label(v * 1e3)).join(" ")),
-        ("carvec-depth-max-mm", format!("{:.4}", depth_max * 1e3)),
-        (
+    ];
+    match req.kind {
+        PictureKind::Relief => text.push((
             "carvec-light",
             format!(
                 "azimuth {} deg, altitude {} deg",
                 light.azimuth, light.altitude
             ),
-        ),
-    ];
+        )),
+        PictureKind::Depth => text.push(("carvec-depth-max-mm", format!("{:.4}", depth_max * 1e3))),
+    }
     let png = encode(&pixmap, s, &text).map_err(|e| format!("cannot encode the PNG: {e}"))?;
     write_atomic(&req.path, &png)
         .map_err(|e| format!("cannot write `{}`: {e}", req.path.display()))?;
@@ -320,12 +331,17 @@ fn encode(
         e.add_text_chunk(k.to_string(), v.clone())?;
     }
     let mut w = e.write_header()?;
-    let rgb: Vec<u8> = pixmap
-        .data()
-        .chunks_exact(4)
-        .flat_map(|p| [p[0], p[1], p[2]])
-        .collect();
-    w.write_image_data(&rgb)?;
+    {
+        // Row by row: the RGB bytes are never all held at once.
+        let mut rows = w.stream_writer_with_size(1 << 16)?;
+        let mut row = Vec::with_capacity(pixmap.width() as usize * 3);
+        for line in pixmap.data().chunks_exact(pixmap.width() as usize * 4) {
+            row.clear();
+            row.extend(line.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]));
+            std::io::Write::write_all(&mut rows, &row)?;
+        }
+        rows.finish()?;
+    }
     w.finish()?;
     Ok(bytes)
 }

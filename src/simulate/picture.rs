@@ -6,7 +6,8 @@
 //! frame (the board, `workpiece size`), with the workpiece's y-axis up: row 0 is the
 //! board's far edge (largest y), column 0 its left edge (x = 0). Each pixel holds the mean
 //! height of the cells whose centres lie in it (the one cell under its centre when the
-//! pixel is smaller than a cell) and the deepest of them.
+//! pixel is smaller than a cell), or the deepest of them ([`Sample`]): one `f32` a
+//! pixel, and the colours are computed as they are written.
 //!
 //! - [`Raster::relief`] shades the mean heights as cartographers shade terrain
 //!   (hillshade): the surface's normal from the heights' slopes (Horn's 3 × 3 gradient,
@@ -54,6 +55,15 @@ const AMBIENT: f64 = 0.3;
 /// How much darker the relief is at its deepest point than on the surface.
 pub const DEPTH_TINT: f64 = 0.3;
 
+/// What a pixel holds of the cells in it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sample {
+    /// Their mean height (for the relief).
+    Mean,
+    /// The lowest of them (for the depth map).
+    Deepest,
+}
+
 /// The board resampled onto pixels (heights in m, 0 at the board's top).
 #[derive(Debug, Clone)]
 pub struct Raster {
@@ -65,10 +75,10 @@ pub struct Raster {
     pub px_per_mm: f64,
     /// The pictured rectangle of the workpiece frame, `[x0, y0, x1, y1]` (m).
     pub area: [f64; 4],
-    /// Mean height of each pixel's cells, row major from the top row (m).
-    pub mean: Vec<f32>,
-    /// Lowest height of each pixel's cells (m).
-    pub low: Vec<f32>,
+    /// What each pixel holds.
+    pub sample: Sample,
+    /// The height of each pixel, row major from the top row (m).
+    pub heights: Vec<f32>,
 }
 
 /// The cells `lo..hi` whose centres lie in `[a, b)` (m) at `resolution`, or the cell
@@ -88,7 +98,13 @@ fn cells(a: f64, b: f64, resolution: f64) -> (i32, i32) {
 impl Raster {
     /// Resamples `board` (cells of `resolution`, m) over `area` (`[x0, y0, x1, y1]`, m)
     /// at `px_per_mm`: `round(size × px_per_mm)` pixels along each side (at least 1).
-    pub fn new(board: &Heightmap, resolution: f64, area: [f64; 4], px_per_mm: f64) -> Raster {
+    pub fn new(
+        board: &Heightmap,
+        resolution: f64,
+        area: [f64; 4],
+        px_per_mm: f64,
+        sample: Sample,
+    ) -> Raster {
         let px = 1e-3 / px_per_mm;
         let side = |a: f64, b: f64| (((b - a) / px).round() as usize).max(1);
         let (width, height) = (side(area[0], area[2]), side(area[1], area[3]));
@@ -104,8 +120,7 @@ impl Raster {
                 cells(y, y + px, resolution)
             })
             .collect();
-        let mut mean = Vec::with_capacity(width * height);
-        let mut low = Vec::with_capacity(width * height);
+        let mut heights = Vec::with_capacity(width * height);
         for &(j0, j1) in &rows {
             for &(i0, i1) in &columns {
                 let (mut sum, mut min) = (0.0f64, f32::INFINITY);
@@ -116,8 +131,10 @@ impl Raster {
                         min = min.min(z);
                     }
                 }
-                mean.push((sum / f64::from((i1 - i0) * (j1 - j0))) as f32);
-                low.push(min);
+                heights.push(match sample {
+                    Sample::Mean => (sum / f64::from((i1 - i0) * (j1 - j0))) as f32,
+                    Sample::Deepest => min,
+                });
             }
         }
         Raster {
@@ -125,32 +142,35 @@ impl Raster {
             height,
             px_per_mm,
             area,
-            mean,
-            low,
+            sample,
+            heights,
         }
     }
 
-    /// The deepest point of the picture below the board's top (m, 0 when uncarved).
+    /// The deepest pixel below the board's top (m, 0 when uncarved): the picture's
+    /// deepest point when it holds [`Sample::Deepest`].
     pub fn depth_max(&self) -> f64 {
-        self.low.iter().fold(0.0f64, |d, &z| d.max(-f64::from(z)))
+        self.heights
+            .iter()
+            .fold(0.0f64, |d, &z| d.max(-f64::from(z)))
     }
 
-    /// The shaded relief under `light`, RGB row major.
-    pub fn relief(&self, light: Light) -> Vec<[u8; 3]> {
+    /// The shaded relief under `light`, RGB row major (of [`Sample::Mean`] heights).
+    pub fn relief(&self, light: Light) -> impl Iterator<Item = [u8; 3]> + '_ {
         let (az, alt) = (light.azimuth.to_radians(), light.altitude.to_radians());
         // Towards the light: east (x), north (y), up.
         let l = [az.sin() * alt.cos(), az.cos() * alt.cos(), alt.sin()];
         let (w, h) = (self.width as isize, self.height as isize);
         // Heights in mm; neighbours beyond the picture's edge repeat the edge.
-        let z = |c: isize, r: isize| -> f64 {
+        let z = move |c: isize, r: isize| -> f64 {
             let (c, r) = (c.clamp(0, w - 1), r.clamp(0, h - 1));
-            f64::from(self.mean[(r * w + c) as usize]) * 1e3
+            f64::from(self.heights[(r * w + c) as usize]) * 1e3
         };
         let spacing = 1.0 / self.px_per_mm;
         let tint = DEPTH_TINT / self.depth_max().max(EPS) * 1e-3;
-        let mut out = Vec::with_capacity(self.mean.len());
-        for r in 0..h {
-            for c in 0..w {
+        (0..h)
+            .flat_map(move |r| (0..w).map(move |c| (c, r)))
+            .map(move |(c, r)| {
                 // Horn's gradient; rows run south, so north is row r - 1.
                 let dzdx = ((z(c + 1, r - 1) + 2.0 * z(c + 1, r) + z(c + 1, r + 1))
                     - (z(c - 1, r - 1) + 2.0 * z(c - 1, r) + z(c - 1, r + 1)))
@@ -161,27 +181,23 @@ impl Raster {
                 let norm = (dzdx * dzdx + dzdy * dzdy + 1.0).sqrt();
                 let lit = ((-dzdx * l[0] - dzdy * l[1] + l[2]) / norm).max(0.0);
                 let v = (AMBIENT + (1.0 - AMBIENT) * lit) * (1.0 + tint * z(c, r));
-                out.push(WOOD.map(|k| (f64::from(k) * v).round() as u8));
-            }
-        }
-        out
+                WOOD.map(|k| (f64::from(k) * v).round() as u8)
+            })
     }
 
-    /// The depth map, RGB row major: each pixel's deepest cell on the depth ramp from 0
-    /// to [`Raster::depth_max`], [`UNCARVED`] where no cell is deeper than 1 µm.
-    pub fn depth(&self) -> Vec<[u8; 3]> {
+    /// The depth map, RGB row major: each pixel (of [`Sample::Deepest`] heights) on the
+    /// depth ramp from 0 to [`Raster::depth_max`], [`UNCARVED`] where no cell is deeper
+    /// than 1 µm.
+    pub fn depth(&self) -> impl Iterator<Item = [u8; 3]> + '_ {
         let max = self.depth_max();
-        self.low
-            .iter()
-            .map(|&z| {
-                let d = -f64::from(z);
-                if d > EPS {
-                    ramp(d / max)
-                } else {
-                    UNCARVED
-                }
-            })
-            .collect()
+        self.heights.iter().map(move |&z| {
+            let d = -f64::from(z);
+            if d > EPS {
+                ramp(d / max)
+            } else {
+                UNCARVED
+            }
+        })
     }
 }
 
@@ -212,25 +228,32 @@ mod tests {
     #[test]
     fn pixels_are_the_board_to_scale_y_up() {
         let h = grooved(2e-3);
-        let r = Raster::new(&h, 1e-3, [0.0, 0.0, 0.05, 0.02], 2.0);
+        let r = Raster::new(&h, 1e-3, [0.0, 0.0, 0.05, 0.02], 2.0, Sample::Deepest);
         assert_eq!((r.width, r.height), (100, 40));
         // The groove is at y = 10 mm: rows 18 to 21 of 40 from the top (y = 20 mm).
-        let row_depth = |row: usize| -r.low[row * r.width + 10];
+        let row_depth = |row: usize| -r.heights[row * r.width + 10];
         assert!(row_depth(19) > 1.5e-3 && row_depth(20) > 1.5e-3);
         assert_eq!(row_depth(5), 0.0);
         assert!((r.depth_max() - 1.75e-3).abs() < 1e-9, "{}", r.depth_max());
         // Beyond x = 40 mm the board is uncarved.
-        assert_eq!(r.low[20 * r.width + 90], 0.0);
+        assert_eq!(r.heights[20 * r.width + 90], 0.0);
         // Finer pixels than cells take the cell under their centre.
-        let fine = Raster::new(&h, 1e-3, [0.0, 0.0, 0.05, 0.02], 4.0);
+        let fine = Raster::new(&h, 1e-3, [0.0, 0.0, 0.05, 0.02], 4.0, Sample::Deepest);
         assert_eq!(fine.depth_max(), r.depth_max());
+        // Pixels of two by two cells: their mean, or their deepest.
+        let mean = Raster::new(&h, 1e-3, [0.0, 0.0, 0.04, 0.02], 0.5, Sample::Mean);
+        let deepest = Raster::new(&h, 1e-3, [0.0, 0.0, 0.04, 0.02], 0.5, Sample::Deepest);
+        // Row 4 holds y = 10..12 mm: cells 10 (1.75 mm deep) and 11 (1.25 mm).
+        let k = 4 * mean.width + 3;
+        assert!((f64::from(mean.heights[k]) + 1.5e-3).abs() < 1e-9);
+        assert!((f64::from(deepest.heights[k]) + 1.75e-3).abs() < 1e-9);
     }
 
     #[test]
     fn the_wall_facing_the_light_is_lighter() {
         let h = grooved(2e-3);
-        let r = Raster::new(&h, 1e-3, [0.0, 0.0, 0.04, 0.02], 1.0);
-        let shade = r.relief(Light::default());
+        let r = Raster::new(&h, 1e-3, [0.0, 0.0, 0.04, 0.02], 1.0, Sample::Mean);
+        let shade: Vec<[u8; 3]> = r.relief(Light::default()).collect();
         let at = |row: usize| shade[row * r.width + 20][0];
         // Rows 9 and 10 are y = 10..11 and 9..10 mm, as deep as each other: row 10 the
         // groove's south wall (facing north, lit from the north-west), row 9 its north
@@ -239,12 +262,14 @@ mod tests {
         assert_eq!(at(2), at(18));
         assert!(at(2) > at(9));
         // Light from the south-east swaps the walls.
-        let se = r.relief(Light {
-            azimuth: 135.0,
-            altitude: 45.0,
-        });
+        let se: Vec<[u8; 3]> = r
+            .relief(Light {
+                azimuth: 135.0,
+                altitude: 45.0,
+            })
+            .collect();
         assert!(se[10 * r.width + 20][0] < se[9 * r.width + 20][0]);
-        let depth = r.depth();
+        let depth: Vec<[u8; 3]> = r.depth().collect();
         assert_eq!(depth[2 * r.width + 20], UNCARVED);
         assert_eq!(depth[9 * r.width + 20], ramp(1.0));
     }
