@@ -144,8 +144,8 @@ const GROOVE_CELL_MAX: f64 = 1e-3;
 
 /// The cell size (m) the grooves' outlines are simulated at for a top view of
 /// `mm_per_px`: a quarter of a pixel (half a pixel of the PNG), no finer than `carvec
-/// simulate`'s default (0.1 mm, the same outlines as its widths on a board up to about
-/// 290 mm across) and no coarser than 1 mm.
+/// simulate`'s default (0.1 mm: its widths apart whenever the top view has 2.5 pixels to
+/// the mm or more; the rope's has 2.9) and no coarser than 1 mm.
 pub fn groove_cell(mm_per_px: f64) -> f64 {
     (mm_per_px * 1e-3 / 4.0).clamp(DEFAULT_RESOLUTION, GROOVE_CELL_MAX)
 }

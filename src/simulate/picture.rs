@@ -15,7 +15,7 @@
 //!   and 45° up unless asked otherwise, with north the board's +y). Uncarved wood is
 //!   flat and all one tone; a groove's wall facing the light is lighter, the wall facing
 //!   away darker, and deeper wood a little darker (up to [`DEPTH_TINT`] at the
-//!   picture's deepest point, as a map tints its valleys: without it a groove lit from
+//!   picture's deepest pixel, as a map tints its valleys: without it a groove lit from
 //!   the north-west can read as a ridge). No cast shadows.
 //! - [`Raster::depth`] colours each pixel's deepest cell by its depth below the surface
 //!   on the preview's depth ramp (light yellow shallow, dark violet deep), from 0 to
