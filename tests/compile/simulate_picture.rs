@@ -2,7 +2,7 @@
 //! size the board's at the stated scale, the grooves where the study's Table 1 cuts are
 //! (`tests/fixtures/simulate/table1.carve`: straight cuts along x at y = 10, 30, 50, …
 //! mm), lit from the north-west, the depth map's colours the simulated depths; bad flags
-//! write nothing.
+//! write nothing; and the rope's relief, its board and its grooves.
 
 use std::path::Path;
 
@@ -212,4 +212,38 @@ fn bad_picture_flags_write_nothing() {
     let (code, _, err) = carvec(&["simulate", TABLE1, "-o", missing.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(err.contains("does not exist"), "{err}");
+}
+
+#[test]
+fn the_rope_s_relief_is_its_board_with_its_grooves() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rope.png");
+    let (code, _, err) = carvec(&[
+        "simulate",
+        "examples/rope.carve",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let png = Png::read(&out);
+    // 220 × 70 mm at 4 px/mm, the legend below.
+    assert_eq!((png.width, png.height), (880, 280 + 52));
+    assert_eq!(png.text("carvec-area-mm"), "0 0 220 70");
+    let at = |x: f64, y: f64| png.at((x, y), 4.0, 70.0);
+    let wood = at(200.0, 35.0);
+    assert_eq!(at(190.0, 60.0), wood, "uncarved wood is one tone");
+    // The fillets along y = 7 and 63 mm, 7 mm deep: their north walls in shade.
+    for y in [7.0, 63.0] {
+        let north = at(80.0, y + 4.0);
+        assert!(
+            north.iter().zip(wood).all(|(&a, b)| a < b),
+            "{y}: {north:?} {wood:?}"
+        );
+    }
+    // Each of the nine strands crosses y = 50 mm, wood between them.
+    let row: Vec<bool> = (0..880)
+        .map(|k| at(k as f64 * 0.25, 50.0) != wood)
+        .collect();
+    let grooves = row.windows(2).filter(|w| w[1] && !w[0]).count();
+    assert_eq!(grooves, 9, "{grooves} grooves across y = 50 mm");
 }
