@@ -13,7 +13,9 @@
 //! - **volume**: the wood above the swept surface, summed over the cells;
 //! - **corners in wood**: where along the groove a corner of the edge was below the wood's
 //!   surface. A carver keeps the corners out: buried, they tear the groove's sides
-//!   instead of cutting them, and the groove is as wide as the tool.
+//!   instead of cutting them, and the groove is as wide as the tool;
+//! - **edges**: the two ends of every cross-section's groove on the board, the groove's
+//!   outline as `carvec preview` draws it.
 
 use super::edge::EdgeShape;
 use super::grid::{cell_of, floor_index, Heightmap, Layer, TILE};
@@ -54,6 +56,11 @@ pub struct Groove {
     pub volume: f64,
     /// Where a corner of the edge was in the wood, in order along the groove.
     pub corners_in_wood: Vec<CornerSpan>,
+    /// The groove's edges: runs of consecutive cross-sections that cut wood, each
+    /// cross-section's `[left, right]` ends (`[x, y]` in the workpiece frame, m; left
+    /// of the path's direction first). Not in the JSON forms.
+    #[serde(skip)]
+    pub edges: Vec<Vec<[[f64; 2]; 2]>>,
 }
 
 impl Groove {
@@ -126,16 +133,24 @@ impl Wood<'_> {
     }
 }
 
-/// One cross-section: (width, depth), or `None` where the cut removes no wood. In cell
-/// units: `centre` the tool centre point's cell coordinates, `normal` a unit vector
-/// across the path (one sample a cell).
+/// One cross-section, where the cut removes wood.
+struct Section {
+    width: f64,
+    depth: f64,
+    /// The groove's ends, left and right of the path (m).
+    ends: [[f64; 2]; 2],
+}
+
+/// One cross-section, or `None` where the cut removes no wood. In cell units: `centre`
+/// the tool centre point's cell coordinates, `normal` a unit vector across the path (one
+/// sample a cell); `step` the cell size (m).
 fn section(
     cells: &Window,
     centre: [f64; 2],
     normal: [f64; 2],
     step: f64,
     (seed, reach): (usize, usize),
-) -> Option<(f64, f64)> {
+) -> Option<Section> {
     let point = |m: i64| {
         let m = m as f64;
         [centre[0] + m * normal[0], centre[1] + m * normal[1]]
@@ -191,8 +206,18 @@ fn section(
         };
         inside as f64 + frac.clamp(0.0, 1.0) * dir as f64
     };
-    let width = (side(hi, g_hi, out_hi, 1) - side(lo, g_lo, out_lo, -1)) * step;
-    Some((width, depth.max(0.0)))
+    let (left, right) = (side(hi, g_hi, out_hi, 1), side(lo, g_lo, out_lo, -1));
+    let end = |s: f64| {
+        [
+            (centre[0] + s * normal[0]) * step,
+            (centre[1] + s * normal[1]) * step,
+        ]
+    };
+    Some(Section {
+        width: (left - right) * step,
+        depth: depth.max(0.0),
+        ends: [end(left), end(right)],
+    })
 }
 
 /// Measures the groove `swept` leaves in `board` (before the cut), `edge` the edge it
@@ -223,6 +248,12 @@ pub fn measure(
         (reach / resolution).ceil() as usize + 2,
     );
     let (mut widths, mut depths, mut first, mut last) = (Vec::new(), Vec::new(), None, 0.0);
+    let mut edges: Vec<Vec<[[f64; 2]; 2]>> = Vec::new();
+    let mut run: Vec<[[f64; 2]; 2]> = Vec::new();
+    // The direction of the last cross-section on the edges: where the path turns back
+    // on itself (a retract pulling back), its cross-sections would swap the edges' sides,
+    // so they are left off the edges (not off the measurements).
+    let mut forward: Option<[f64; 2]> = None;
     // Cross-sections only where the edge can have passed: within its reach along the
     // path of the stations where it dips below the board's top.
     let dipping: Vec<usize> = (0..st.len()).filter(|&k| st[k].low < 0.0).collect();
@@ -247,14 +278,30 @@ pub fn measure(
             let u = (next - along[k - 1]) / len;
             let c = [xy[k - 1][0] + u * t[0] * len, xy[k - 1][1] + u * t[1] * len];
             let c = [c[0] * wood.inv, c[1] * wood.inv];
-            if let Some((w, d)) = section(&cells, c, [-t[1], t[0]], resolution, samples) {
-                widths.push(w);
-                depths.push(d);
-                first.get_or_insert(next);
-                last = next;
+            match section(&cells, c, [-t[1], t[0]], resolution, samples) {
+                Some(s) => {
+                    widths.push(s.width);
+                    depths.push(s.depth);
+                    let back = forward.is_some_and(|f| f[0] * t[0] + f[1] * t[1] < 0.0);
+                    if back {
+                        if !run.is_empty() {
+                            edges.push(std::mem::take(&mut run));
+                        }
+                    } else {
+                        run.push(s.ends);
+                        forward = Some(t);
+                    }
+                    first.get_or_insert(next);
+                    last = next;
+                }
+                None if !run.is_empty() => edges.push(std::mem::take(&mut run)),
+                None => {}
             }
             next += resolution;
         }
+    }
+    if !run.is_empty() {
+        edges.push(run);
     }
     let start = first.unwrap_or(0.0);
     let mean = |v: &[f64]| {
@@ -298,6 +345,7 @@ pub fn measure(
         depth_max: max(&depths),
         volume: 0.0,
         corners_in_wood: corners,
+        edges,
     }
 }
 
