@@ -39,6 +39,16 @@ pub struct ExplainArgs {
     /// groove (see docs/simulation.md).
     #[arg(long, value_name = "MM", default_value_t = crate::simulate::DEFAULT_RESOLUTION * 1e3)]
     pub resolution: f64,
+    /// Draw N paths per cut (2 to 10000) from the cut's conditioned posterior, simulate
+    /// each on the board as the cuts before it carved it, and show the groove's width
+    /// (mean) and depth (max) as mean ± std over the draws, flagging risky cuts (see
+    /// docs/simulation.md#uncertainty).
+    #[arg(long, value_name = "N", value_parser = crate::simulate::uncertainty::parse_draws)]
+    pub samples: Option<usize>,
+    /// Seed of the draws (default 1), recorded in `--json`; the same seed gives the same
+    /// figures on every run and for any number of threads.
+    #[arg(long, value_name = "S", requires = "samples")]
+    pub seed: Option<u64>,
 }
 
 /// Runs `carvec explain`.
@@ -66,7 +76,14 @@ pub fn run(args: ExplainArgs) -> ExitCode {
     print_diagnostics_to(&ev.diagnostics, &ev.sources, args.message_format, true);
     let mut explanation = explain(&drawing, &ev.sources, model, &library, &cuts);
     explanation.travel = Some(ordered);
-    crate::simulate::report::add_grooves(&mut explanation, &cuts, &setup);
+    let sampling = args.samples.map(|n| {
+        let seed = args
+            .seed
+            .unwrap_or(crate::simulate::uncertainty::DEFAULT_SEED);
+        let s = crate::simulate::uncertainty::Sampling::new(n, seed);
+        (model, s.expect("`--samples` is parsed within range"))
+    });
+    crate::simulate::report::add_grooves(&mut explanation, &cuts, &setup, sampling);
     super::check::print_result(
         args.json,
         &explanation,
@@ -168,9 +185,43 @@ fn asked(t: &Option<crate::simulate::target::Solved>) -> String {
     })
 }
 
+/// Where the columns of `--samples` go: after `corners`.
+const SAMPLED_AT: usize = 14;
+const SAMPLED: [&str; 3] = ["draws w mm", "draws d mm", "risk"];
+
+/// The columns of `--samples` for one cut: mean width and largest depth as mean ± std
+/// over the draws, and why the cut is flagged (`-`: not flagged).
+fn sampled(u: &Option<crate::simulate::uncertainty::Uncertainty>) -> [String; 3] {
+    u.as_ref()
+        .map_or(["-".into(), "-".into(), "-".into()], |u| {
+            let pm = |s: &crate::simulate::uncertainty::Spread| {
+                format!("{}±{}", mm(s.mean, 2), mm(s.std, 2))
+            };
+            let risks: Vec<&str> = u.risks.iter().map(|r| r.word()).collect();
+            [
+                pm(&u.width_mean),
+                pm(&u.depth_max),
+                if risks.is_empty() {
+                    "-".into()
+                } else {
+                    risks.join(",")
+                },
+            ]
+        })
+}
+
 /// The table of `e`: a header, one row per cut, a legend and a summary.
 pub fn table(e: &Explanation, colour: bool) -> String {
+    let with_samples = e.simulation.as_ref().is_some_and(|s| s.sampling.is_some());
+    let mut right = RIGHT.to_vec();
     let mut rows: Vec<Vec<String>> = vec![HEADER.iter().map(|s| s.to_string()).collect()];
+    if with_samples {
+        rows[0].splice(
+            SAMPLED_AT..SAMPLED_AT,
+            SAMPLED.iter().map(|s| s.to_string()),
+        );
+        right.splice(SAMPLED_AT..SAMPLED_AT, [true, true, false]);
+    }
     for c in &e.cuts {
         let skill = e
             .skills
@@ -217,12 +268,24 @@ pub fn table(e: &Explanation, colour: bool) -> String {
             joint_margin(&c.joints),
             targets(&c.targets),
         ]);
+        if with_samples {
+            let row = rows.last_mut().expect("just pushed");
+            row.splice(SAMPLED_AT..SAMPLED_AT, sampled(&c.uncertainty));
+        }
     }
     let ood = |r: usize| r > 0 && e.cuts[r - 1].out_of_distribution;
-    let mut out = render(&rows, &RIGHT, colour, |r, k| match (r, k) {
+    let risky = |r: usize| {
+        e.cuts[r - 1]
+            .uncertainty
+            .as_ref()
+            .is_some_and(|u| !u.risks.is_empty())
+    };
+    let risk_column = SAMPLED_AT + 2;
+    let mut out = render(&rows, &right, colour, |r, k| match (r, k) {
         (0, _) => Some(Style::Bold),
         (r, 9) if ood(r) => Some(Style::Warn),
         (r, 3) if e.cuts[r - 1].forced => Some(Style::Note),
+        (r, k) if with_samples && k == risk_column && risky(r) => Some(Style::Warn),
         _ => None,
     });
     out.push_str(&summary(e));
@@ -285,6 +348,31 @@ fn summary(e: &Explanation) -> String {
             sim.resolution * 1e3,
             super::simulate::edge_text(&sim.edge),
             sim.volume * 1e9
+        );
+    }
+    if let Some(u) = e.simulation.as_ref().and_then(|s| s.sampling.as_ref()) {
+        let risky = e
+            .cuts
+            .iter()
+            .filter(|c| c.uncertainty.as_ref().is_some_and(|u| !u.risks.is_empty()))
+            .count();
+        let _ = writeln!(
+            out,
+            "draws: {} paths per cut from its conditioned posterior (seed {}), each simulated on \
+             the board as the cuts before it leave it; w: the groove's mean width, d: its \
+             largest depth, as mean±std over the draws",
+            u.draws, u.seed
+        );
+        let _ = writeln!(
+            out,
+            "risk: {risky} cut{} whose std is over {:.0}% of the mean (width) or {:.0}% (depth), \
+             or with a corner in the wood in {:.0}% of the draws or more, or no wood cut in {:.0}% \
+             or more (docs/simulation.md#uncertainty)",
+            if risky == 1 { "" } else { "s" },
+            u.width_spread_limit * 100.0,
+            u.depth_spread_limit * 100.0,
+            u.corners_limit * 100.0,
+            u.missed_limit * 100.0
         );
     }
     if s.slowed > 0 {

@@ -19,17 +19,15 @@
 //! 6. Place: the cut's local frame on the workpiece, the workpiece in the robot base
 //!    frame as the program header says.
 
+use super::posterior::{posed, Placement};
 use super::timing::{rate_excess, PhaseClock};
 use crate::drawing::{Cut, Limits, Settings};
 use crate::geom::sample::{sample, Observations};
 use crate::motion::{CutPath, Pose};
 use crate::promp::condition::Precomputed;
-use crate::promp::state_to_pose;
 use crate::skills::recognize::{Likelihood, Recognition};
 use crate::skills::{path_phases, SkillModel};
-use nalgebra::{
-    DMatrixView, DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3,
-};
+use nalgebra::{DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use std::sync::Arc;
 
 /// One cut after adaptation.
@@ -72,9 +70,21 @@ pub struct AdaptedCut {
     pub slowed: Option<f64>,
     /// The timed path in the robot base frame.
     pub path: CutPath,
+    /// How the weights became the path's poses (frame, tilt, offsets).
+    pub placement: Placement,
 }
 
 impl AdaptedCut {
+    /// The path weights `w` give this cut: placed, adjusted and timed as its own path
+    /// (`path_with(model, &self.weights)` is [`AdaptedCut::path`]), for weights drawn
+    /// from its posterior ([`super::posterior`]).
+    pub fn path_with(&self, model: &SkillModel, w: &DVector<f64>) -> CutPath {
+        CutPath {
+            poses: posed(model, w, &self.placement).0,
+            ..self.path.clone()
+        }
+    }
+
     /// The drawn cut's shape, as the out-of-distribution test compares it.
     pub fn shape(&self) -> super::ood::Shape {
         super::ood::Shape {
@@ -178,44 +188,19 @@ pub fn adapt_cut(
     };
     let mut clock = clock_for(cutting);
     let mut times: Vec<f64> = path_phases().map(|z| clock.time(z)).collect();
-    let l = model.trajectory.basis.len();
-    let w = DMatrixView::from_slice(weights.as_slice(), l, model.trajectory.dofs);
-    let states = model.path_basis() * w; // (PATH_INTERVALS + 1) x D
-
-    let place = cut_frame(settings, &obs);
-    let tilt = crate::library::conventions::tilt_rotation(&model.library, cut.overrides.tool_tilt);
     // A cut asking for a depth or a width is planned at 0 and moved to the solved plane.
-    let offset = match cut.overrides.target {
-        None => cut.overrides.plane_offset,
-        Some(_) => 0.0,
+    let mut placement = Placement {
+        place: cut_frame(settings, &obs),
+        tilt: crate::library::conventions::tilt_rotation(&model.library, cut.overrides.tool_tilt),
+        local_offset: match cut.overrides.target {
+            None => cut.overrides.plane_offset,
+            Some(_) => 0.0,
+        },
+        world_offset: 0.0,
     };
-    let mut below = Vec::with_capacity(times.len());
-    let mut poses = Vec::with_capacity(times.len());
-    let mut last_q: Option<UnitQuaternion<f64>> = None;
-    // A library's state may have fewer than the six pose dimensions (zeros then).
-    let mut y = [0.0; 6];
-    let used = model.trajectory.dofs.min(6);
-    for i in 0..times.len() {
-        for (d, v) in y.iter_mut().enumerate().take(used) {
-            *v = states[(i, d)];
-        }
-        let mut local = state_to_pose(&y);
-        local.translation.z += offset;
-        local.rotation *= tilt;
-        below.push(-local.translation.z);
-        let world = place * local;
-        let mut q = world.rotation;
-        // Keep consecutive quaternions in one hemisphere (no sign flips in the output).
-        if let Some(prev) = last_q {
-            if prev.coords.dot(&q.coords) < 0.0 {
-                q = UnitQuaternion::new_unchecked(-q.into_inner());
-            }
-        }
-        last_q = Some(q);
-        poses.push(Pose::new(world.translation.vector, q));
-    }
+    let (mut poses, mut below) = posed(model, &weights, &placement);
     let (plane_offset, solved) = match &cut.overrides.target {
-        None => (offset, None),
+        None => (placement.local_offset, None),
         Some(target) => {
             let planned = CutPath {
                 index,
@@ -234,7 +219,9 @@ pub fn adapt_cut(
                 &setup,
             )
             .map_err(AdaptError::Unreachable)?;
-            // The cut's frame is level: its normal is the base frame's z.
+            // The cut's frame is level: its normal is the base frame's z (as `posed`
+            // moves a path by `world_offset`).
+            placement.world_offset = s.plane_offset;
             for p in &mut poses {
                 p.position.z += s.plane_offset;
             }
@@ -288,6 +275,7 @@ pub fn adapt_cut(
         solved,
         deviation,
         slowed,
+        placement,
     })
 }
 
@@ -359,6 +347,7 @@ mod tests {
     use crate::eval::evaluate_source;
     use crate::library::builtin::builtin_model;
     use crate::motion::interp::CutInterp;
+    use crate::promp::state_to_pose;
 
     /// The phase at time `t` of a clock (bisection: the clock is strictly increasing).
     fn phase_at(clock: &PhaseClock, t: f64) -> f64 {
@@ -372,6 +361,33 @@ mod tests {
             }
         }
         0.5 * (lo + hi)
+    }
+
+    /// A cut's own weights, made a path as drawn weights are, give its path bit for bit:
+    /// with a `plane_offset`, a solved `width=` or `depth=`, and a `tool_tilt`.
+    #[test]
+    fn the_mean_weights_give_the_cut_its_own_path() {
+        let model = builtin_model();
+        let ev = evaluate_source(
+            "rope.carve",
+            include_str!("../../examples/rope.carve"),
+            None,
+        );
+        let d = ev.drawing.expect("the example evaluates");
+        let mut targets = 0;
+        for (k, cut) in d.cuts.iter().enumerate() {
+            let a = adapt_cut(cut, k, &d.settings, model).expect("adapts");
+            targets += usize::from(a.solved.is_some());
+            let p = a.path_with(model, &a.weights);
+            assert_eq!(p.poses, a.path.poses, "cut {k}");
+            assert_eq!(
+                (p.times, p.cut_start),
+                (a.path.times.clone(), a.path.cut_start)
+            );
+            let other = a.path_with(model, &(&a.weights * 1.001));
+            assert_ne!(other.poses, a.path.poses, "cut {k}");
+        }
+        assert!(targets > 0 && targets < d.cuts.len(), "{targets}");
     }
 
     /// Motion interpolates a cut's 101 poses; at the 100 Hz output times that stays close

@@ -170,6 +170,10 @@ pub struct CutFacts {
     /// [`crate::simulate::report::add_grooves`] fills it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub groove: Option<crate::simulate::Groove>,
+    /// The spread of the groove over paths drawn from the cut's posterior
+    /// (`docs/simulation.md`, "Uncertainty"); `None` without `--samples`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<crate::simulate::uncertainty::Uncertainty>,
 }
 
 /// What the joint planner says about one cut (`status` in `--json`).
@@ -441,5 +445,6 @@ fn cut_facts(
         },
         weights: a.weights.iter().copied().collect(),
         groove: None,
+        uncertainty: None,
     }
 }

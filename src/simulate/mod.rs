@@ -13,6 +13,9 @@
 //! while the next one is swept. Every
 //! number is the same on every run and for every thread count: a layer is a minimum,
 //! which does not depend on the order it is taken in, and sums run in a fixed order.
+//!
+//! [`uncertainty`] simulates paths drawn from each cut's posterior beside the nominal
+//! one, for the spread of its groove (`carvec explain --samples`).
 
 pub mod edge;
 pub mod grid;
@@ -20,6 +23,7 @@ pub mod measure;
 pub mod report;
 pub mod sweep;
 pub mod target;
+pub mod uncertainty;
 
 pub use edge::{sweep_radius, EdgeShape};
 pub use grid::Heightmap;

@@ -1,7 +1,11 @@
 //! A program's simulation as the commands report it: `carvec simulate` (table and
-//! `--json`), the `groove` of each cut in `carvec explain`, and the `groove` of each
-//! cut's `info` in a compiled `.json` (`docs/simulation.md`).
+//! `--json`), the `groove` (and with `--samples`, the `uncertainty`) of each cut in
+//! `carvec explain`, and the `groove` of each cut's `info` in a compiled `.json`
+//! (`docs/simulation.md`).
 
+use super::uncertainty::{
+    simulate_sampled, Sampling, CORNERS_LIMIT, DEPTH_SPREAD_LIMIT, MISSED_LIMIT, WIDTH_SPREAD_LIMIT,
+};
 use super::{simulate, Groove, Setup, Simulation};
 use crate::compile::adapt::AdaptedCut;
 use crate::compile::explain::{source_ref, Explanation, SourceRef};
@@ -137,14 +141,51 @@ pub struct SimulationFacts {
     pub edge: Edge,
     /// Wood removed by all cuts (m³).
     pub volume: f64,
+    /// The draws behind each cut's `uncertainty` (`explain --samples`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sampling: Option<SamplingFacts>,
+}
+
+/// How the cuts' paths were drawn, and the limits past which a cut is flagged.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SamplingFacts {
+    /// Draws per cut.
+    pub draws: usize,
+    /// The seed.
+    pub seed: u64,
+    /// Standard deviation of the mean width, as a share of its mean, past which a cut
+    /// is flagged.
+    pub width_spread_limit: f64,
+    /// Standard deviation of the largest depth, as a share of its mean, past which a cut
+    /// is flagged.
+    pub depth_spread_limit: f64,
+    /// Share of draws with a corner in the wood from which a cut is flagged.
+    pub corners_limit: f64,
+    /// Share of draws removing no wood from which a cut is flagged.
+    pub missed_limit: f64,
 }
 
 /// Simulates the adapted `cuts` an explanation `e` describes (the same cuts, in the same
-/// order) and fills each cut's `groove`.
-pub fn add_grooves(e: &mut Explanation, cuts: &[AdaptedCut], setup: &Setup) {
-    let sim = simulate_cuts(cuts, setup);
-    for (c, g) in e.cuts.iter_mut().zip(sim.grooves) {
+/// order) and fills each cut's `groove`; with `sampling`, also each cut's `uncertainty`
+/// from paths drawn from its posterior ([`super::uncertainty`]).
+pub fn add_grooves(
+    e: &mut Explanation,
+    cuts: &[AdaptedCut],
+    setup: &Setup,
+    sampling: Option<(&crate::skills::SkillModel, Sampling)>,
+) {
+    let (grooves, spreads) = match sampling {
+        None => (simulate_cuts(cuts, setup).grooves, Vec::new()),
+        Some((model, s)) => {
+            let (g, u) = simulate_sampled(cuts, model, setup, s);
+            (g, u.into_iter().map(Some).collect())
+        }
+    };
+    for (c, g) in e.cuts.iter_mut().zip(grooves) {
         c.groove = Some(g);
+    }
+    for (c, u) in e.cuts.iter_mut().zip(spreads) {
+        c.uncertainty = u;
     }
     e.simulation = Some(SimulationFacts {
         resolution: setup.resolution,
@@ -155,5 +196,13 @@ pub fn add_grooves(e: &mut Explanation, cuts: &[AdaptedCut], setup: &Setup) {
             .filter_map(|c| c.groove.as_ref())
             .map(|g| g.volume)
             .sum(),
+        sampling: sampling.map(|(_, s)| SamplingFacts {
+            draws: s.draws,
+            seed: s.seed,
+            width_spread_limit: WIDTH_SPREAD_LIMIT,
+            depth_spread_limit: DEPTH_SPREAD_LIMIT,
+            corners_limit: CORNERS_LIMIT,
+            missed_limit: MISSED_LIMIT,
+        }),
     });
 }
