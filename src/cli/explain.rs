@@ -4,7 +4,9 @@
 //! per-cut stage without motion, so a program whose motion checks fail can still be
 //! explained) and prints one row per cut: where it was written, the skill and its
 //! posterior, the log-likelihood against the skill's training range, the
-//! out-of-distribution flag, length, depth, adjustments and duration. `--json` prints
+//! out-of-distribution flag, length, depth, the simulated groove, adjustments and
+//! duration; with `--samples N`, the spread of each groove over N paths drawn from the
+//! cut's posterior and its risk flags ([`crate::simulate::uncertainty`]). `--json` prints
 //! [`crate::compile::explain::Explanation`] instead (schema in `docs/compile.md`).
 //! Diagnostics go to stderr (JSON too, with `--message-format json`: stdout carries
 //! the explanation); exit code 0 when the program has no

@@ -45,6 +45,8 @@ pub mod watch;
     carvec cuts examples/rope.carve --json                 the drawing with sampled observations\n  \
     carvec explain examples/rope.carve                     per cut: skill, posterior, depth, time\n  \
     carvec explain examples/rope.carve --json              the same with observations, frames, weights\n  \
+    carvec explain examples/rope.carve --samples 100       and each groove's spread over 100 paths drawn\n  \
+    \x20                                                      from its posterior, risky cuts flagged (--seed)\n  \
     carvec simulate examples/rope.carve                    per cut: groove length, width, depth, volume\n  \
     carvec simulate examples/rope.carve --json             the same as JSON (--resolution 0.05 for finer cells)\n  \
     carvec preview examples/rope.carve -o rope.svg         top and side view of what will be carved\n  \
@@ -100,8 +102,9 @@ pub enum Command {
     /// Example: `carvec cuts rope.carve --json`
     Cuts(cuts::CutsArgs),
     /// Explain each cut: skill, posterior, log-likelihood against the training range,
-    /// depth, adjustments, duration, and the arm's smallest joint margin (or the error
-    /// that stops it) (`--json` for tools).
+    /// depth, adjustments, duration, the simulated groove, and the arm's smallest joint
+    /// margin (or the error that stops it) (`--json` for tools); `--samples N` draws N
+    /// paths per cut from its posterior and shows how sure its groove is.
     /// Example: `carvec explain rope.carve`
     Explain(explain::ExplainArgs),
     /// Demonstration sets: `carvec demos synth` generates the synthetic one.

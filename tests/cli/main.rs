@@ -13,6 +13,7 @@ mod demos;
 mod docs_links;
 mod editors;
 mod explain;
+mod explain_samples;
 mod fmt;
 mod hostile;
 mod import;
