@@ -71,6 +71,20 @@ pub fn run(args: ExplainArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    let seed = args
+        .seed
+        .unwrap_or(crate::simulate::uncertainty::DEFAULT_SEED);
+    let sampling = match args
+        .samples
+        .map(|n| crate::simulate::uncertainty::Sampling::new(n, seed))
+        .transpose()
+    {
+        Ok(s) => s,
+        Err(m) => {
+            eprintln!("error: `--samples`: {m}");
+            return ExitCode::from(2);
+        }
+    };
     let ordered = super::check::order_cuts(&mut drawing, args.order.as_deref());
     let model = choice.model();
     let (cuts, diags) = adapt_all(&drawing, model);
@@ -78,14 +92,12 @@ pub fn run(args: ExplainArgs) -> ExitCode {
     print_diagnostics_to(&ev.diagnostics, &ev.sources, args.message_format, true);
     let mut explanation = explain(&drawing, &ev.sources, model, &library, &cuts);
     explanation.travel = Some(ordered);
-    let sampling = args.samples.map(|n| {
-        let seed = args
-            .seed
-            .unwrap_or(crate::simulate::uncertainty::DEFAULT_SEED);
-        let s = crate::simulate::uncertainty::Sampling::new(n, seed);
-        (model, s.expect("`--samples` is parsed within range"))
-    });
-    crate::simulate::report::add_grooves(&mut explanation, &cuts, &setup, sampling);
+    crate::simulate::report::add_grooves(
+        &mut explanation,
+        &cuts,
+        &setup,
+        sampling.map(|s| (model, s)),
+    );
     super::check::print_result(
         args.json,
         &explanation,

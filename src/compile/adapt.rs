@@ -18,6 +18,10 @@
 //!    positive rotation swings the shaft toward the vertical).
 //! 6. Place: the cut's local frame on the workpiece, the workpiece in the robot base
 //!    frame as the program header says.
+//!
+//! Steps 4 to 6 are [`super::posterior::posed`] with the cut's [`Placement`], kept in
+//! the adapted cut, so that weights drawn from its posterior become paths the same way
+//! ([`AdaptedCut::path_with`]).
 
 use super::posterior::{posed, Placement};
 use super::timing::{rate_excess, PhaseClock};
