@@ -45,8 +45,8 @@ pub mod watch;
     carvec cuts examples/rope.carve --json                 the drawing with sampled observations\n  \
     carvec explain examples/rope.carve                     per cut: skill, posterior, depth, time\n  \
     carvec explain examples/rope.carve --json              the same with observations, frames, weights\n  \
-    carvec explain examples/rope.carve --samples 100       and each groove's spread over 100 paths drawn\n  \
-    \x20                                                      from its posterior, risky cuts flagged (--seed)\n  \
+    carvec explain examples/rope.carve --samples 100       each groove's spread over 100 paths drawn\n  \
+    \x20                                                      from its posterior, risky cuts flagged\n  \
     carvec simulate examples/rope.carve                    per cut: groove length, width, depth, volume\n  \
     carvec simulate examples/rope.carve --json             the same as JSON (--resolution 0.05 for finer cells)\n  \
     carvec preview examples/rope.carve -o rope.svg         top and side view of what will be carved\n  \
