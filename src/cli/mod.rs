@@ -46,6 +46,8 @@ pub mod watch;
     carvec cuts examples/rope.carve --json                 the drawing with sampled observations\n  \
     carvec explain examples/rope.carve                     per cut: skill, posterior, depth, time\n  \
     carvec explain examples/rope.carve --json              the same with observations, frames, weights\n  \
+    carvec explain examples/rope.carve --samples 100       each groove's spread over 100 paths drawn\n  \
+    \x20                                                      from its posterior, risky cuts flagged\n  \
     carvec simulate examples/rope.carve                    per cut: groove length, width, depth, volume\n  \
     carvec simulate examples/rope.carve --json             the same as JSON (--resolution 0.05 for finer cells)\n  \
     carvec simulate examples/rope.carve -o rope.png        the carved board: shaded relief, to scale\n  \
@@ -104,8 +106,9 @@ pub enum Command {
     /// Example: `carvec cuts rope.carve --json`
     Cuts(cuts::CutsArgs),
     /// Explain each cut: skill, posterior, log-likelihood against the training range,
-    /// depth, adjustments, duration, and the arm's smallest joint margin (or the error
-    /// that stops it) (`--json` for tools).
+    /// depth, adjustments, duration, the simulated groove, and the arm's smallest joint
+    /// margin (or the error that stops it) (`--json` for tools); `--samples N` draws N
+    /// paths per cut from its posterior and shows how sure its groove is.
     /// Example: `carvec explain rope.carve`
     Explain(explain::ExplainArgs),
     /// Demonstration sets: `carvec demos synth` generates the synthetic one.
