@@ -171,7 +171,11 @@ fn row(i: usize, c: &Cut, sources: &SourceMap) -> Vec<String> {
         sweep
             .map(|s| format!("{:.2}", s.to_degrees()))
             .unwrap_or_else(|| "-".into()),
-        mm(o.plane_offset),
+        // A cut that asks for its groove has its plane solved by the compile.
+        o.target.map_or_else(
+            || mm(o.plane_offset),
+            |t| format!("{}={}", t.kind.name(), mm(t.value)),
+        ),
         format!("{:.2}", o.tool_tilt.to_degrees()),
         o.skill.clone().unwrap_or_else(|| "auto".into()),
         o.samples.to_string(),

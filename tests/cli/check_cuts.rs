@@ -58,6 +58,9 @@ fn cuts_table_and_json() {
     ] {
         assert!(first.contains(col), "missing column {col}: {first}");
     }
+    // The rope's strands ask for their width: the plane is solved by the compile.
+    let strand = out.lines().nth(1).expect("a first cut");
+    assert!(strand.contains(" width=9.000 "), "{strand}");
     let (code, out, err) = carvec(&["cuts", "examples/rope.carve", "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");

@@ -92,6 +92,21 @@ fn a_half_typed_let_still_defines_its_name() {
     );
 }
 
+/// A cut that asks for its groove shows the plane offset solved for it, not the one
+/// written (none).
+#[test]
+fn hover_of_a_target_cut_shows_the_solved_plane() {
+    let text = "units mm\ncut line from (10, 10) to (40, 10) with width=7\n";
+    let a = analyze(text, None);
+    let h = hover::hover(&Doc::new(&a), text.find("cut").unwrap()).unwrap();
+    assert!(
+        h.markdown.contains("(solved for width 7 mm)"),
+        "{}",
+        h.markdown
+    );
+    assert!(!h.markdown.contains("plane_offset 0 mm"), "{}", h.markdown);
+}
+
 #[test]
 fn hover_without_compile_facts_says_why() {
     let text = "let a = 2mm\ncut line from (0, 0) to (40, a)\nlet bad = nope\n";

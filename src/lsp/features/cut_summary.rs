@@ -78,7 +78,7 @@ pub fn one_cut(c: &CutFacts) -> String {
     format!(
         "**cut {}** · skill {}\n\n\
          - log-likelihood {:.1} (training cuts {:.1} to {:.1}){ood}\n\
-         - length {} · depth {} · tool_tilt {} · plane_offset {}",
+         - length {} · depth {} · tool_tilt {} · plane_offset {}{}",
         c.index + 1,
         skill_text(c),
         c.log_likelihood,
@@ -88,6 +88,11 @@ pub fn one_cut(c: &CutFacts) -> String {
         mm(c.depth),
         deg(c.tilt),
         mm(c.plane_offset),
+        c.target.map_or(String::new(), |t| format!(
+            " (solved for {} {})",
+            t.kind.name(),
+            mm(t.value)
+        )),
     )
 }
 

@@ -3,7 +3,8 @@
 //! [`CutFacts`] is one cut after adaptation (`compile::adapt`): the recognised or forced
 //! skill with its posterior, the log-likelihood beside the skill's training range and
 //! the out-of-distribution verdict of `compile::ood` (likelihood and length), the drawn
-//! length, the deepest point, and the cut's resolved `tool_tilt` and `plane_offset`.
+//! length, the deepest point, and the cut's resolved `tool_tilt` and `plane_offset` (solved
+//! for the groove asked, for a cut with `depth=` or `width=`).
 //! The spans say which `cut` statement drew it and through which pattern calls, so a
 //! hover on either finds it.
 
@@ -43,8 +44,10 @@ pub struct CutFacts {
     pub depth: f64,
     /// `tool_tilt` (rad).
     pub tilt: f64,
-    /// `plane_offset` (m).
+    /// `plane_offset` (m): as written, or as solved for the groove the cut asks for.
     pub plane_offset: f64,
+    /// The groove the cut asks for (`depth=`, `width=`), if any.
+    pub target: Option<crate::drawing::Target>,
 }
 
 /// Summarises adapted cuts of `drawing` scored by `model`.
@@ -72,7 +75,8 @@ pub fn cut_facts(drawing: &Drawing, adapted: &[AdaptedCut], model: &SkillModel) 
                 length: a.length,
                 depth: a.depth,
                 tilt: cut.overrides.tool_tilt,
-                plane_offset: cut.overrides.plane_offset,
+                plane_offset: a.plane_offset,
+                target: cut.overrides.target,
             })
         })
         .collect()
