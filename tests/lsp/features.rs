@@ -93,7 +93,7 @@ fn a_half_typed_let_still_defines_its_name() {
 }
 
 /// A cut that asks for its groove shows the plane offset solved for it, not the one
-/// written (none).
+/// written (none): the figure docs/simulation.md quotes.
 #[test]
 fn hover_of_a_target_cut_shows_the_solved_plane() {
     let text = "units mm\ncut line from (10, 10) to (40, 10) with width=7\n";
