@@ -234,6 +234,7 @@ fn triangle(layer: &mut Layer, p: [Vector3<f64>; 3], inv: f64, ext: &Extent) {
     // every x or none when it runs along the row.
     let (mut left, mut right) = ([(0.0, 0.0); 3], [(0.0, 0.0); 3]);
     let (mut nl, mut nr) = (0, 0);
+    // Edges along a row, `(d0, a1, tol)`: inside where `d0 (y - a1) >= -tol`.
     let mut along: [(f64, f64, f64); 3] = [(0.0, 0.0, 0.0); 3];
     let mut na = 0;
     for k in 0..3 {
@@ -243,7 +244,7 @@ fn triangle(layer: &mut Layer, p: [Vector3<f64>; 3], inv: f64, ext: &Extent) {
         // Inside: d0 (y - a1) - d1 (x - a0) >= -tol.
         let s = -d[1];
         if s == 0.0 {
-            along[na] = (d[0], a[1], -tol);
+            along[na] = (d[0], a[1], tol);
             na += 1;
         } else {
             let bound = ((-tol - d[1] * a[0] + d[0] * a[1]) / s, -d[0] / s);
@@ -268,7 +269,7 @@ fn triangle(layer: &mut Layer, p: [Vector3<f64>; 3], inv: f64, ext: &Extent) {
     'rows: for j in j0..=j1 {
         let y = f64::from(j);
         for &(d0, a1, tol) in &along[..na] {
-            if d0 * (y - a1) < tol {
+            if d0 * (y - a1) < -tol {
                 continue 'rows;
             }
         }

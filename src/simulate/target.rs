@@ -101,7 +101,12 @@ pub fn solve(
                     mm(widest)
                 ));
             }
-            search(path, target.value, (lo, widest), hi, setup)
+            search(
+                |x| groove(path, x, setup).width_max,
+                target.value,
+                (lo, widest),
+                hi,
+            )
         }
     };
     let achieved = measured(target.kind, &groove(path, offset, setup));
@@ -114,14 +119,20 @@ pub fn solve(
     })
 }
 
-/// Regula falsi for the offset whose groove is `want` wide, between `lo` (width
-/// `w_lo >= want`) and `hi` (the surface: width 0), with a bisection step whenever the
+/// Regula falsi for the offset whose groove is `want` wide (`width(offset)`, the largest
+/// simulated width), between `lo` (width `w_lo >= want`) and `hi` (the surface: width
+/// 0), with a bisection step whenever the
 /// same end moved twice running (so the bracket at least halves every other step). The
 /// largest width can jump (a cross-section's run of cut cells reaching a cell farther,
 /// or another cross-section becoming the widest): when the bracket closes on such a
 /// jump, or the steps run out, the bracket's end nearer the target is returned and the
 /// residual says by how much.
-fn search(path: &CutPath, want: f64, (mut lo, w_lo): (f64, f64), mut hi: f64, s: &Setup) -> f64 {
+fn search(
+    mut width: impl FnMut(f64) -> f64,
+    want: f64,
+    (mut lo, w_lo): (f64, f64),
+    mut hi: f64,
+) -> f64 {
     // f(offset) = width - want: positive at lo, negative at hi.
     let (mut f_lo, mut f_hi) = (w_lo - want, -want);
     // The end that moved last (+1 lo, -1 hi), and whether the next step bisects.
@@ -138,7 +149,7 @@ fn search(path: &CutPath, want: f64, (mut lo, w_lo): (f64, f64), mut hi: f64, s:
         } else {
             (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
         };
-        let f = groove(path, x, s).width_max - want;
+        let f = width(x) - want;
         if f.abs() <= WIDTH_TOLERANCE {
             return x;
         }
@@ -197,14 +208,15 @@ mod tests {
             match s.kind {
                 TargetKind::Width => {
                     // Within the tolerance, or at a jump of the width across the target.
-                    let (a, b) = (
+                    let (deeper, shallower) = (
                         groove(&a.path, -10.0 * OFFSET_RESOLUTION, &setup).width_max,
                         groove(&a.path, 10.0 * OFFSET_RESOLUTION, &setup).width_max,
                     );
-                    let jump = (a - s.target) * (b - s.target) < 0.0 && (a - b).abs() > 0.01e-3;
+                    let jump = (deeper - s.target) * (shallower - s.target) < 0.0
+                        && (deeper - shallower).abs() > WIDTH_TOLERANCE;
                     assert!(
                         (g.width_max - s.target).abs() <= WIDTH_TOLERANCE || jump,
-                        "{cut}: {g:?} {a} {b}"
+                        "{cut}: {g:?} {deeper} {shallower}"
                     );
                     assert_eq!(g.width_max, s.achieved, "{cut}");
                 }
@@ -217,6 +229,37 @@ mod tests {
             }
             assert!((s.residual - (s.achieved - s.target)).abs() < 1e-15);
         }
+    }
+
+    /// On a width that jumps past the target (8.98 to 9.04 mm, as the largest width of
+    /// an arc does), the search closes on the jump and returns its nearer side; on a
+    /// smooth one it stops within the tolerance.
+    #[test]
+    fn the_width_search_closes_on_a_jump_and_returns_its_nearer_side() {
+        let at = -58.8e-6;
+        // Deeper (more negative) offsets cut wider: 9.5 mm at -3 mm, 0 at the surface.
+        let jumpy = |x: f64| if x < at { 9.04e-3 } else { 8.98e-3 } - 1e-3 * (x - at);
+        let (lo, hi) = (-3e-3, 0.0);
+        let mut steps = 0;
+        let x = search(
+            |x| {
+                steps += 1;
+                jumpy(x)
+            },
+            9e-3,
+            (lo, jumpy(lo)),
+            hi,
+        );
+        assert!((x - at).abs() <= OFFSET_RESOLUTION, "{x}");
+        assert!(
+            (jumpy(x) - 8.98e-3).abs() < 1e-9,
+            "the nearer side: {}",
+            jumpy(x)
+        );
+        assert!(steps <= MAX_STEPS, "{steps}");
+        let smooth = |x: f64| 9.5e-3 * (x - hi) / (lo - hi);
+        let x = search(smooth, 9e-3, (lo, smooth(lo)), hi);
+        assert!((smooth(x) - 9e-3).abs() <= WIDTH_TOLERANCE);
     }
 
     #[test]

@@ -133,19 +133,17 @@ impl Window {
         let k = j as usize * self.dims.0 + i as usize;
         (f64::from(self.layer[k]), f64::from(self.before[k]))
     }
-
-    /// The layer's height at cell `(i, j)` (`+inf` where the edge never passed) and the
-    /// board's before the cut (`None` off the board, or where the edge never passed).
-    #[inline]
-    pub fn get(&self, i: i32, j: i32) -> (f64, Option<f64>) {
-        let (z, b) = self.probe(f64::from(i) + 0.5, f64::from(j) + 0.5);
-        (z, (!b.is_nan()).then_some(b))
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The window at cell `(i, j)`: the layer, and the board (`None` where NaN).
+    fn get(w: &Window, i: i32, j: i32) -> (f64, Option<f64>) {
+        let (z, b) = w.probe(f64::from(i) + 0.5, f64::from(j) + 0.5);
+        (z, (!b.is_nan()).then_some(b))
+    }
 
     #[test]
     fn the_window_reads_what_the_layer_and_the_board_hold() {
@@ -155,13 +153,13 @@ mod tests {
         for (i, j) in [(5, 5), (70, 3), (-3, 2), (99, 99), (100, 50)] {
             layer.lower(i, j, -1e-3);
         }
-        let (t, _) = (((70 >> 6), 0), 0);
-        board.tile_mut(t)[3 * TILE + (70 - 64)] = -5e-4;
+        // Cell (70, 3) is cell (6, 3) of tile (1, 0).
+        board.tile_mut((1, 0))[3 * TILE + 6] = -5e-4;
         let w = Window::new(&layer, &board, extent);
         for j in -70..140 {
             for i in -70..140 {
                 let on = extent.holds(i, j);
-                let (z, before) = w.get(i, j);
+                let (z, before) = get(&w, i, j);
                 assert_eq!(z, f64::from(layer.get(i, j)), "({i}, {j})");
                 if z.is_finite() {
                     let b = on.then(|| f64::from(board.get(i, j)));
@@ -170,10 +168,10 @@ mod tests {
             }
         }
         assert_eq!(
-            w.get(70, 3),
+            get(&w, 70, 3),
             (f64::from(-1e-3f32), Some(f64::from(-5e-4f32)))
         );
-        assert_eq!(w.get(100, 50).1, None, "off the 10 mm board");
+        assert_eq!(get(&w, 100, 50).1, None, "off the 10 mm board");
         assert!(w.may_cut([70.5, 3.5], [70.5, 3.5]) && w.may_cut([-80.0, 2.5], [-2.5, 2.5]));
         assert!(!w.may_cut([-80.0, 2.0], [-3.5, 7.0]) && !w.may_cut([0.0, 100.0], [120.0, 140.0]));
         let (z, b) = w.probe(70.5, 3.99);
@@ -182,6 +180,6 @@ mod tests {
         assert!(w.probe(1e6, 0.0).0.is_infinite());
         let empty = Window::new(&Layer::new(), &board, extent);
         assert!(!empty.may_cut([0.0, 0.0], [10.0, 10.0]));
-        assert_eq!(empty.get(0, 0), (f64::INFINITY, None));
+        assert_eq!(get(&empty, 0, 0), (f64::INFINITY, None));
     }
 }
